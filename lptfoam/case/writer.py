@@ -1,0 +1,101 @@
+"""Write a complete OpenFOAM case folder atomically (temporary folder, then one rename)."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import stat
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from lptfoam.advisor.plan import Plan
+from lptfoam.case.context import CaseContext, build_context
+from lptfoam.case.positions import format_positions
+from lptfoam.case.render import render
+from lptfoam.scene import Scene
+
+SCENE_FILE = "lptfoam-scene.json"
+PLAN_FILE = "lptfoam-plan.json"
+
+
+class CaseExistsError(FileExistsError):
+    """The destination exists and ``force`` was not given."""
+
+
+@dataclass(frozen=True)
+class Case:
+    """A generated case on disk."""
+
+    path: Path
+    solver: str
+    n_procs: int = 1
+
+
+def _header(cls: str, obj: str, location: str) -> str:
+    return render("_header.j2", cls=cls, object=obj, location=location)
+
+
+def render_files(ctx: CaseContext) -> dict[str, str]:
+    """Relative path -> text of every file of the case."""
+    v = ctx.variables
+    files = {
+        "system/controlDict": render("system/controlDict.j2", **v),
+        "system/blockMeshDict": render("system/blockMeshDict.j2", **v),
+        "system/fvSchemes": render("system/fvSchemes.j2", **v),
+        "system/fvSolution": render("system/fvSolution.j2", **v),
+        "constant/g": render("constant/g.j2", **v),
+        "constant/transportProperties": render("constant/transportProperties.j2", **v),
+        f"constant/{v['turbulence']['object']}": render("constant/turbulenceProperties.j2", **v),
+        f"constant/{v['cloud_name']}Properties": render("constant/kinematicCloudProperties.j2", **v),
+        "Allrun": render("Allrun.j2", **v),
+    }
+    if v["decomposition"]["n"] > 1:
+        files["system/decomposeParDict"] = render("system/decomposeParDict.j2", **v)
+    for f in ctx.fields:
+        files[f"0/{f['object']}"] = render("0/field.j2", field=f)
+    for name, points in ctx.positions.items():
+        files[f"constant/{name}"] = _header("vectorField", name, "constant") + format_positions(
+            points
+        )
+    return files
+
+
+def write_case(
+    scene: Scene, plan: Plan, dest: str | Path, *, force: bool = False, n_procs: int = 1
+) -> Case:
+    """Render the case for ``scene``/``plan`` into ``dest``.
+
+    Files are written into a temporary sibling folder and moved into place only when complete,
+    so a failure never leaves a half-written case. An existing ``dest`` is refused unless
+    ``force``; then it is replaced only after the new case is complete.
+    """
+    dest = Path(dest).resolve()
+    if dest.exists() and not force:
+        raise CaseExistsError(f"{dest} exists; use --force to replace it")
+    ctx = build_context(scene, plan, n_procs=n_procs)
+    files = render_files(ctx)  # render everything before touching the disk
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent))
+    try:
+        for rel, text in files.items():
+            path = tmp / rel
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text, encoding="utf-8")
+        allrun = tmp / "Allrun"
+        allrun.chmod(allrun.stat().st_mode | stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH)
+        (tmp / f"{dest.name}.foam").touch()  # ParaView opens the case through this file
+        (tmp / SCENE_FILE).write_text(json.dumps(scene.model_dump(mode="json"), indent=2))
+        (tmp / PLAN_FILE).write_text(json.dumps(plan.to_dict(), indent=2, default=str))
+        if dest.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".old", dir=dest.parent))
+            os.replace(dest, old / "case")
+            os.replace(tmp, dest)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, dest)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return Case(dest, ctx.solver, n_procs)

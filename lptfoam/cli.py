@@ -1,0 +1,246 @@
+"""Command line: ``lptfoam check|advise|generate|run|report``.
+
+Heavy libraries (numpy, pydantic, foamlib, matplotlib) are imported inside the commands so that
+``lptfoam --help`` answers at once. Exit codes: 0 success, 1 failed run, 2 bad input.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any
+
+import click
+
+EXIT_FAILED = 1
+EXIT_BAD_INPUT = 2
+
+
+def _console() -> Any:
+    from rich.console import Console
+
+    return Console(stderr=False, highlight=False)
+
+
+def _load_scene_or_exit(path: str) -> Any:
+    from lptfoam.scene import SceneError, load_scene
+
+    try:
+        return load_scene(path)
+    except SceneError as err:
+        click.echo(str(err), err=True)
+        sys.exit(EXIT_BAD_INPUT)
+
+
+def _advise_or_exit(scene: Any) -> Any:
+    from lptfoam.advisor.advise import advise
+
+    try:
+        return advise(scene)
+    except ValueError as err:
+        click.echo(f"{scene.name}: {err}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="lptfoam")
+def main() -> None:
+    """Turn a particle-laden flow scene into a real OpenFOAM case, run it, report it."""
+
+
+@main.command()
+def check() -> None:
+    """Is OpenFOAM there, which version, which solvers (and how to install it if not)."""
+    from lptfoam.run.openfoam import SOLVERS, OpenFOAMNotFound, check_supported, find_openfoam
+
+    console = _console()
+    try:
+        of = find_openfoam()
+        check_supported(of)
+    except OpenFOAMNotFound as err:
+        console.print(f"[red]{err}[/red]")
+        sys.exit(EXIT_FAILED)
+    console.print(f"OpenFOAM {of.version or '?'} ({of.flavour}) at {of.project_dir}")
+    console.print(f"  build: {of.build or 'unknown'}")
+    for tool in (*SOLVERS, "blockMesh", "decomposePar", "reconstructPar", "foamToVTK", "mpirun"):
+        where = of.which(tool)
+        mark = "[green]ok[/green]" if where else "[red]missing[/red]"
+        console.print(f"  {tool:34s} {mark} {where or ''}")
+    if not all(of.which(s) for s in SOLVERS):
+        sys.exit(EXIT_FAILED)
+
+
+@main.command()
+@click.argument("scene", type=click.Path(exists=True, dir_okay=False))
+@click.option("--json", "as_json", is_flag=True, help="Print the plan as JSON.")
+def advise(scene: str, as_json: bool) -> None:
+    """Print the modelling plan for SCENE with the numbers behind each decision."""
+    sc = _load_scene_or_exit(scene)
+    plan = _advise_or_exit(sc)
+    if as_json:
+        import json
+
+        click.echo(json.dumps(plan.to_dict(), indent=2, default=str))
+        return
+    _print_plan(plan, sc.name)
+
+
+def _print_plan(plan: Any, title: str) -> None:
+    from rich.table import Table
+
+    table = Table(title=f"Plan for {title}", show_lines=False)
+    for col in ("decision", "value", "basis", "threshold", "reason"):
+        table.add_column(col, overflow="fold")
+    for d in plan.decisions.values():
+        value = d.value
+        if isinstance(value, dict):
+            value = ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
+                              for k, v in value.items())  # fmt: skip
+        elif isinstance(value, float):
+            value = f"{value:.4g}"
+        shown = str(value) + (f" (user; advised {d.advised})" if d.overridden else "")
+        basis = f"{d.basis} = {d.basis_value:.3g}" if d.basis and d.basis_value is not None else ""
+        table.add_row(d.key, shown, basis, d.threshold, d.reason)
+    console = _console()
+    console.print(table)
+    q = Table(title="Numbers", show_lines=False)
+    for col in ("quantity", "symbol", "value", "unit"):
+        q.add_column(col)
+    for x in plan.quantities.values():
+        q.add_row(x.name, x.symbol, f"{x.value:.4g}", x.unit)
+    console.print(q)
+    for w in plan.warnings:
+        console.print(f"[yellow]warning[/yellow] {w.topic}: {w.message}")
+
+
+def _generate(scene_path: str, out: str, force: bool) -> Any:
+    from lptfoam.case.writer import CaseExistsError, write_case
+
+    sc = _load_scene_or_exit(scene_path)
+    plan = _advise_or_exit(sc)
+    try:
+        case = write_case(sc, plan, out, force=force)
+    except CaseExistsError as err:
+        click.echo(str(err), err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    except ValueError as err:  # includes UnsafeValueError from the formatter
+        click.echo(f"{scene_path}: cannot write case: {err}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    return sc, plan, case
+
+
+@main.command()
+@click.argument("scene", type=click.Path(exists=True, dir_okay=False))
+@click.option("-o", "--output", "out", required=True, type=click.Path(), help="Case folder.")
+@click.option("--force", is_flag=True, help="Replace an existing case folder.")
+def generate(scene: str, out: str, force: bool) -> None:
+    """Write the OpenFOAM case for SCENE into OUTPUT (with an Allrun)."""
+    _, plan, case = _generate(scene, out, force)
+    click.echo(f"wrote {case.solver} case {case.path} (run it with {case.path}/Allrun)")
+
+
+@main.command()
+@click.argument("target", type=click.Path(exists=True))
+@click.option("-o", "--output", "out", type=click.Path(), help="Case folder (for a scene).")
+@click.option("--force", is_flag=True, help="Replace an existing case folder.")
+@click.option("--timeout", type=float, default=None, help="Wall-clock limit of the solver [s].")
+@click.option("--stall-timeout", type=float, default=300.0, show_default=True,
+              help="Stop if the solver prints nothing for this long [s].")  # fmt: skip
+@click.option("--no-report", is_flag=True, help="Skip report.html.")
+def run(target: str, out: str | None, force: bool, timeout: float | None,
+        stall_timeout: float, no_report: bool) -> None:  # fmt: skip
+    """Generate (for a scene file), run and report TARGET (a scene file or a case folder)."""
+    path = Path(target)
+    context: dict[str, Any] = {}
+    alpha_packed = None
+    if path.is_file():
+        if not out:
+            out = str(Path("runs") / path.stem)
+        sc, plan, case = _generate(target, out, force)
+        case_dir = case.path
+        timeout = timeout if timeout is not None else sc.run.timeout
+        context = {
+            "tau_p": plan.q("response_time"),
+            "delta_t": plan["time_step"],
+            "integration": plan["integration"],
+        }
+        if plan.get("packing", "none") != "none":
+            alpha_packed = plan["alpha_packed"]
+    else:
+        if not (path / "system" / "controlDict").exists():
+            click.echo(f"{target}: not a scene file nor an OpenFOAM case (no system/controlDict)",
+                       err=True)  # fmt: skip
+            sys.exit(EXIT_BAD_INPUT)
+        case_dir = path.resolve()
+    result = _run_with_progress(case_dir, timeout, stall_timeout, context, alpha_packed)
+    console = _console()
+    d = result.diagnosis
+    if result.ok:
+        console.print(f"[green]success[/green] {d.message} ({result.wall_time:.1f} s)")
+    else:
+        console.print(f"[red]{d.kind}[/red]: {d.message}")
+        if d.cause:
+            console.print(f"  likely cause: {d.cause}")
+        if d.suggestion:
+            console.print(f"  suggestion: {d.suggestion}")
+    if not no_report:
+        from lptfoam.report.html import write_report
+
+        report = write_report(case_dir)
+        console.print(f"report: {report}")
+    sys.exit(0 if result.ok else EXIT_FAILED)
+
+
+def _run_with_progress(case_dir: Path, timeout: float | None, stall_timeout: float,
+                       context: dict[str, Any], alpha_packed: float | None) -> Any:  # fmt: skip
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+    from lptfoam.run.openfoam import OpenFOAMNotFound
+    from lptfoam.run.runner import read_control, run_case
+
+    control = read_control(case_dir)
+    end = float(control.get("endTime", 1.0))
+    columns = (
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        TextColumn("t = {task.completed:.4g} / {task.total:.4g} s"),
+        TextColumn("{task.fields[info]}"),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+    )
+    with Progress(*columns, transient=False, refresh_per_second=4) as bar:
+        task = bar.add_task(str(control.get("application", "solver")), total=end, info="")
+
+        def on_step(parser: Any) -> None:
+            st = parser.state if hasattr(parser, "state") else parser
+            info = []
+            parcels = getattr(st, "n_parcels", None)
+            co = getattr(st, "courant_max", None)
+            if parcels is not None:
+                info.append(f"parcels {parcels}")
+            if co is not None:
+                info.append(f"Co {co:.3g}")
+            bar.update(task, completed=min(getattr(st, "time", 0.0) or 0.0, end),
+                       info="  ".join(info))  # fmt: skip
+
+        try:
+            return run_case(case_dir, timeout=timeout, stall_timeout=stall_timeout,
+                            progress=on_step, context=context, alpha_packed=alpha_packed)
+        except OpenFOAMNotFound as err:
+            click.echo(str(err), err=True)
+            sys.exit(EXIT_FAILED)
+
+
+@main.command()
+@click.argument("case", type=click.Path(exists=True, file_okay=False))
+@click.option("-o", "--output", "out", type=click.Path(), help="Folder for report.html.")
+def report(case: str, out: str | None) -> None:
+    """Write report.html and metrics.json for CASE (any case with a kinematic cloud)."""
+    from lptfoam.report.html import write_report
+
+    path = write_report(case, out)
+    click.echo(f"report: {path}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,182 @@
+"""``report.html`` (self-contained: plots embedded as PNG, no network) and ``metrics.json``."""
+
+from __future__ import annotations
+
+import base64
+import datetime as _dt
+import io
+import json
+from pathlib import Path
+from typing import Any
+
+import jinja2
+
+from lptfoam import __version__
+from lptfoam.case.render import templates_dir
+from lptfoam.report.metrics import compute_metrics, write_metrics
+from lptfoam.results.case_results import load_results
+
+
+def _png(fig: Any) -> str:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90, bbox_inches="tight")
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    return base64.b64encode(buf.getvalue()).decode("ascii")
+
+
+def _time_figures(m: dict[str, Any]) -> list[dict[str, str]]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    s = m["series"]
+    figs = []
+    if s["time"]:
+        fig, ax = plt.subplots(figsize=(5.5, 3.4))
+        ax.plot(s["time"], s["parcels"], "o-", label="parcels")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("parcels")
+        ax2 = ax.twinx()
+        ax2.plot(s["time"], s["mass"], "s--", color="C1", label="particle mass")
+        ax2.set_ylabel("particle mass [kg]")
+        ax.set_title("Parcels and particle mass")
+        figs.append({"alt": "parcels and mass over time", "data": _png(fig)})
+
+        fig, ax = plt.subplots(figsize=(5.5, 3.4))
+        u = list(zip(*s["mean_velocity"], strict=True)) if s["mean_velocity"] else []
+        for i, lab in enumerate("xyz"):
+            if u:
+                ax.plot(s["time"], u[i], label=f"U{lab}")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("mean particle velocity [m/s]")
+        ax.legend(loc="best")
+        ax2 = ax.twinx()
+        ax2.plot(s["time"], s["mean_height"], "k:", label="height")
+        ax2.set_ylabel("mean height along -g [m]")
+        ax.set_title("Mean particle velocity and height")
+        figs.append({"alt": "mean velocity and height over time", "data": _png(fig)})
+    log = m.get("log_series") or {}
+    cols = log.get("columns") if isinstance(log, dict) else None
+    if cols and cols.get("time") and cols.get("courant_max"):
+        fig, ax = plt.subplots(figsize=(5.5, 3.4))
+        ax.semilogy(cols["time"], [c if c else float("nan") for c in cols["courant_max"]])
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("Courant number (max)")
+        ax.set_title("Run health: carrier Courant number")
+        figs.append({"alt": "Courant number over time", "data": _png(fig)})
+    return figs
+
+
+def _profile_figures(m: dict[str, Any]) -> list[dict[str, str]]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    p = m.get("profile")
+    if not p:
+        return []
+    fig, ax = plt.subplots(figsize=(4.5, 4.5))
+    ax.plot(p["alpha_p"], p["height"], label="from parcels")
+    if "eulerian_alpha_p" in p:
+        ax.plot(p["eulerian_alpha_p"], p["eulerian_height"], "o--", ms=3, label="1 - alpha_c (cells)")
+    if "alpha_packed" in m:
+        ax.axvline(m["alpha_packed"], color="gray", ls=":", label="alpha_packed")
+    if "bed_height" in m:
+        ax.axhline(m["bed_height"], color="C2", ls="-.", label="bed surface")
+        ax.axhline(m["bed_height_expected"], color="C3", ls=":", label="V_p / (A alpha_packed)")
+    ax.set_xlabel("particle volume fraction [-]")
+    ax.set_ylabel("height along -g [m]")
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title("Volume-fraction profile")
+    return [{"alt": "volume fraction profile", "data": _png(fig)}]
+
+
+def _fmt(x: Any) -> str:
+    if isinstance(x, float):
+        return f"{x:.4g}"
+    if isinstance(x, list):
+        return "(" + " ".join(_fmt(v) for v in x) + ")"
+    return str(x)
+
+
+def _key_numbers(m: dict[str, Any]) -> list[tuple[str, str]]:
+    s = m["series"]
+    rows: list[tuple[str, str]] = []
+    if s["time"]:
+        rows.append(("parcels (final)", str(s["parcels"][-1])))
+        rows.append(("particles (final)", f"{s['particles'][-1]:.4g}"))
+        rows.append(("particle mass initial / final [kg]",
+                     f"{m.get('mass_initial', 0):.6g} / {m.get('mass_final', 0):.6g}"))  # fmt: skip
+        rows.append(("relative mass change", f"{m.get('mass_change_relative', 0):.2e}"))
+    for key, label in (
+        ("bed_height", "bed height [m]"),
+        ("bed_height_expected", "expected bed height V_p/(A alpha_packed) [m]"),
+        ("bed_height_error_relative", "bed height error [-]"),
+        ("alpha_p_max_cell", "max cell particle volume fraction [-]"),
+        ("alpha_packed", "packing limit alpha_packed [-]"),
+        ("momentum_exchange_total", "total momentum exchange UTrans (last step) [kg m/s]"),
+        ("wall_time", "wall time [s]"),
+    ):
+        if key in m and m[key] is not None:
+            rows.append((label, _fmt(m[key])))
+    return rows
+
+
+def _plan_rows(plan: dict[str, Any] | None) -> dict[str, Any] | None:
+    if not plan:
+        return None
+    decisions = []
+    for d in plan.get("decisions", []):
+        d = dict(d)
+        bv = d.get("basis_value")
+        d["basis_value_str"] = f"{bv:.4g}" if isinstance(bv, int | float) else ""
+        if isinstance(d.get("value"), dict):
+            d["value"] = ", ".join(f"{k} {_fmt(v)}" for k, v in d["value"].items())
+            d["advised"] = ""
+        decisions.append(d)
+    return {**plan, "decisions": decisions}
+
+
+def _scene_toml(scene: dict[str, Any] | None) -> str:
+    return json.dumps(scene, indent=2) if scene else ""
+
+
+def write_report(case: str | Path, out_dir: str | Path | None = None) -> Path:
+    """Read ``case``, write ``metrics.json`` and ``report.html`` into ``out_dir`` (default: case)."""
+    case = Path(case).resolve()
+    out = Path(out_dir).resolve() if out_dir else case
+    out.mkdir(parents=True, exist_ok=True)
+    results = load_results(case)
+    m = compute_metrics(results)
+    write_metrics(m, out / "metrics.json")
+    run = m.get("run")
+    if run:
+        for s in run.get("steps", []):
+            s["log_name"] = Path(s.get("log", "")).name
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(templates_dir() / "report")),
+        autoescape=True,
+        undefined=jinja2.StrictUndefined,
+    )
+    scene = m.get("scene") or {}
+    html = env.get_template("report.html.j2").render(
+        title=scene.get("name") or case.name,
+        description=scene.get("description", ""),
+        case=str(case),
+        version=__version__,
+        generated=_dt.datetime.now().strftime("%Y-%m-%d %H:%M"),
+        run=run,
+        key_numbers=_key_numbers(m),
+        figures_time=_time_figures(m),
+        figures_profile=_profile_figures(m),
+        profile_time=_fmt(m.get("profile", {}).get("time", "")),
+        plan=_plan_rows(m.get("plan")),
+        scene_toml=_scene_toml(m.get("scene")),
+    )
+    path = out / "report.html"
+    path.write_text(html, encoding="utf-8")
+    return path

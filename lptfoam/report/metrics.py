@@ -1,0 +1,124 @@
+"""Every number the report shows, computed once and written to ``metrics.json``."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from lptfoam.results.case_results import Results
+from lptfoam.results.stats import (
+    bed_height,
+    cloud_stats,
+    eulerian_profile,
+    up_direction,
+    volume_fraction_profile,
+)
+
+
+def _read_json(path: Path) -> dict[str, Any] | None:
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def _gravity(case: Path) -> np.ndarray:
+    try:
+        from foamlib import FoamFile
+
+        return np.asarray(FoamFile(case / "constant" / "g")["value"], float)
+    except Exception:  # no g file or unreadable: assume -z
+        return np.array([0.0, 0.0, -9.81])
+
+
+def _alpha_packed(plan: dict[str, Any] | None) -> float | None:
+    if not plan:
+        return None
+    for d in plan.get("decisions", []):
+        if d.get("key") == "alpha_packed":
+            return float(d["value"])
+    return None
+
+
+def compute_metrics(results: Results) -> dict[str, Any]:
+    """Time series, final profiles, conservation checks and run facts of a case."""
+    case = results.case
+    up = up_direction(_gravity(case))
+    plan = _read_json(case / "lptfoam-plan.json")
+    scene = _read_json(case / "lptfoam-scene.json")
+    run = _read_json(case / "lptfoam-run.json")
+    series: dict[str, list[Any]] = {k: [] for k in (
+        "time", "parcels", "particles", "mass", "mean_velocity", "mean_height", "rms_velocity")}
+    for snap in results.snapshots:
+        if not snap.cloud:
+            continue
+        st = cloud_stats(snap.cloud, up)
+        series["time"].append(snap.time)
+        series["parcels"].append(st.n_parcels)
+        series["particles"].append(st.n_particles)
+        series["mass"].append(st.mass)
+        series["mean_velocity"].append(list(st.mean_velocity))
+        series["mean_height"].append(st.mean_height)
+        series["rms_velocity"].append(st.rms_velocity)
+
+    out: dict[str, Any] = {"case": str(case), "series": series, "n_times": len(results.snapshots)}
+    masses = [m for m in series["mass"] if m > 0]
+    if masses:
+        out["mass_initial"] = masses[0]
+        out["mass_final"] = series["mass"][-1]
+        out["mass_change_relative"] = (series["mass"][-1] - masses[0]) / masses[0]
+
+    last = next((s for s in reversed(results.snapshots) if s.cloud), None)
+    if last is not None and results.mesh is not None:
+        pts = results.mesh.cell_centres
+        h = pts @ up
+        lo, hi = float(h.min()), float(h.max())
+        cross = float(results.mesh.cell_volumes.sum()) / max(hi - lo, 1e-300)
+        # cell-centre span underestimates the domain height by one cell; use bounding box
+        if getattr(results.mesh, "points", None) is not None:
+            hp = results.mesh.points @ up
+            lo, hi = float(hp.min()), float(hp.max())
+            cross = float(results.mesh.cell_volumes.sum()) / (hi - lo)
+        centres, alpha = volume_fraction_profile(last.cloud, up, lo, hi, cross, n_bins=60)
+        out["profile"] = {"time": last.time, "height": (centres - lo).tolist(),
+                          "alpha_p": alpha.tolist()}  # fmt: skip
+        out["alpha_p_max_profile"] = float(alpha.max())
+        ap = _alpha_packed(plan)
+        if ap is not None:
+            out["alpha_packed"] = ap
+            v_p = float((last.cloud["nParticle"] * math.pi * last.cloud["d"] ** 3 / 6).sum())
+            out["bed_height_expected"] = v_p / (cross * ap)
+            out["bed_height"] = bed_height(centres, alpha, 0.5 * ap, lo)
+            out["bed_height_error_relative"] = (
+                out["bed_height"] - out["bed_height_expected"]
+            ) / out["bed_height_expected"]
+        phase = results.phase
+        alpha_c = last.eulerian.get(f"alpha.{phase}") if phase else None
+        if alpha_c is not None and np.ndim(alpha_c) == 1:
+            ch, cp = eulerian_profile(1.0 - alpha_c, pts, results.mesh.cell_volumes, up,
+                                      n_bins=min(60, len(pts)))  # fmt: skip
+            out["profile"]["eulerian_height"] = (ch - lo).tolist()
+            out["profile"]["eulerian_alpha_p"] = cp.tolist()
+            out["alpha_p_max_cell"] = float((1.0 - alpha_c).max())
+        utrans = last.eulerian.get(f"{results.cloud_name}:UTrans")
+        if utrans is not None and np.ndim(utrans) == 2:
+            out["momentum_exchange_total"] = np.asarray(utrans).sum(axis=0).tolist()
+    if plan is not None:
+        out["plan"] = plan
+    if scene is not None:
+        out["scene"] = scene
+    if run is not None:
+        out["run"] = run
+        out["wall_time"] = run.get("wall_time")
+    series_file = _read_json(case / "lptfoam-series.json")
+    if series_file is not None:
+        out["log_series"] = series_file
+    return out
+
+
+def write_metrics(metrics: dict[str, Any], path: Path) -> None:
+    path.write_text(json.dumps(metrics, indent=2, default=float))

@@ -1,0 +1,122 @@
+"""Particle statistics of a cloud snapshot (pure numpy)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def up_direction(gravity: tuple[float, float, float] | np.ndarray | None) -> np.ndarray:
+    """Unit vector against gravity (``+z`` without gravity)."""
+    g = np.asarray(gravity if gravity is not None else (0, 0, -1), float)
+    n = np.linalg.norm(g)
+    return -g / n if n > 0 else np.array([0.0, 0.0, 1.0])
+
+
+def particle_masses(cloud: dict[str, np.ndarray]) -> np.ndarray:
+    """Mass of each parcel: nParticle * rho * pi d^3 / 6 [kg]."""
+    d, rho, n = cloud["d"], cloud["rho"], cloud["nParticle"]
+    return n * rho * math.pi * d**3 / 6.0
+
+
+def parcel_volumes(cloud: dict[str, np.ndarray]) -> np.ndarray:
+    """Particle volume carried by each parcel [m3]."""
+    return cloud["nParticle"] * math.pi * cloud["d"] ** 3 / 6.0
+
+
+@dataclass(frozen=True)
+class CloudStats:
+    """Scalar statistics of one snapshot."""
+
+    n_parcels: int
+    n_particles: float
+    mass: float
+    mean_velocity: tuple[float, float, float]
+    rms_velocity: float
+    mean_height: float
+    centroid: tuple[float, float, float]
+    spread: tuple[float, float, float]
+
+
+def cloud_stats(cloud: dict[str, np.ndarray], up: np.ndarray) -> CloudStats:
+    """Counts, mass, mass-weighted mean velocity, RMS fluctuation, height along ``up``."""
+    pos = cloud.get("positions")
+    if pos is None or len(pos) == 0:
+        z3 = (0.0, 0.0, 0.0)
+        return CloudStats(0, 0.0, 0.0, z3, 0.0, float("nan"), z3, z3)
+    m = particle_masses(cloud)
+    mt = float(m.sum())
+    w = m / mt
+    u = cloud["U"]
+    u_mean = (w[:, None] * u).sum(axis=0)
+    rms = float(np.sqrt((w * ((u - u_mean) ** 2).sum(axis=1)).sum()))
+    c = (w[:, None] * pos).sum(axis=0)
+    spread = np.sqrt((w[:, None] * (pos - c) ** 2).sum(axis=0))
+    return CloudStats(
+        n_parcels=len(pos),
+        n_particles=float(cloud["nParticle"].sum()),
+        mass=mt,
+        mean_velocity=tuple(float(x) for x in u_mean),  # type: ignore[arg-type]
+        rms_velocity=rms,
+        mean_height=float(c @ up),
+        centroid=tuple(float(x) for x in c),  # type: ignore[arg-type]
+        spread=tuple(float(x) for x in spread),  # type: ignore[arg-type]
+    )
+
+
+def volume_fraction_profile(
+    cloud: dict[str, np.ndarray],
+    up: np.ndarray,
+    lo: float,
+    hi: float,
+    cross_section: float,
+    n_bins: int = 60,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Particle volume fraction in slabs normal to ``up`` between heights ``lo`` and ``hi``.
+
+    Returns bin centres and alpha_p per bin, from parcel volumes (independent of the mesh).
+    """
+    edges = np.linspace(lo, hi, n_bins + 1)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    pos = cloud.get("positions")
+    if pos is None or len(pos) == 0:
+        return centres, np.zeros(n_bins)
+    h = pos @ up
+    vol, _ = np.histogram(h, bins=edges, weights=parcel_volumes(cloud))
+    return centres, vol / (cross_section * (edges[1] - edges[0]))
+
+
+def bed_height(centres: np.ndarray, alpha: np.ndarray, level: float, base: float) -> float:
+    """Height above ``base`` where the profile last falls through ``level`` (linear interp.).
+
+    The bed surface is taken at half the packed volume fraction: the highest slab whose
+    alpha_p is at least ``level``, interpolated to where the profile crosses it above.
+    """
+    above = np.nonzero(alpha >= level)[0]
+    if len(above) == 0:
+        return 0.0
+    i = int(above[-1])
+    if i + 1 >= len(alpha):
+        return float(centres[-1] - base)
+    a0, a1 = alpha[i], alpha[i + 1]
+    frac = (a0 - level) / (a0 - a1) if a0 != a1 else 0.0
+    return float(centres[i] + frac * (centres[i + 1] - centres[i]) - base)
+
+
+def eulerian_profile(
+    values: np.ndarray,
+    cell_centres: np.ndarray,
+    cell_volumes: np.ndarray,
+    up: np.ndarray,
+    n_bins: int = 40,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Volume-weighted average of a cell field in slabs normal to ``up``."""
+    h = cell_centres @ up
+    edges = np.linspace(h.min() - 1e-12, h.max() + 1e-12, n_bins + 1)
+    num, _ = np.histogram(h, bins=edges, weights=values * cell_volumes)
+    den, _ = np.histogram(h, bins=edges, weights=cell_volumes)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    keep = den > 0
+    return centres[keep], num[keep] / den[keep]

@@ -1,0 +1,33 @@
+"""Shared fixtures: locate the real OpenFOAM installation for integration tests."""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+
+OPENFOAM_DIR = Path(os.environ.get("WM_PROJECT_DIR", "/usr/share/openfoam"))
+TUTORIALS = Path("/usr/share/doc/openfoam-examples/examples/lagrangian")
+
+
+def openfoam_available() -> bool:
+    return (OPENFOAM_DIR / "etc" / "controlDict").exists() and shutil.which("blockMesh") is not None
+
+
+@pytest.fixture(scope="session")
+def of_env() -> dict[str, str]:
+    """Environment in which OpenFOAM v1912 utilities run; fails (not skips) if OpenFOAM is absent."""
+    if not openfoam_available():
+        pytest.fail("OpenFOAM v1912 not found: apt-get install openfoam (see README)")
+    env = dict(os.environ)
+    env["WM_PROJECT_DIR"] = str(OPENFOAM_DIR)
+    return env
+
+
+@pytest.fixture(scope="session")
+def tutorials() -> Path:
+    if not TUTORIALS.exists():
+        pytest.fail("OpenFOAM tutorials missing: apt-get install openfoam-examples")
+    return TUTORIALS
