@@ -193,7 +193,13 @@ def run(target: str, out: str | None, force: bool, timeout: float | None,
 
 def _run_with_progress(case_dir: Path, timeout: float | None, stall_timeout: float,
                        context: dict[str, Any], alpha_packed: float | None) -> Any:  # fmt: skip
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+    from rich.progress import (
+        BarColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
     from lptfoam.run.openfoam import OpenFOAMNotFound
     from lptfoam.run.runner import read_control, run_case
@@ -212,20 +218,23 @@ def _run_with_progress(case_dir: Path, timeout: float | None, stall_timeout: flo
         task = bar.add_task(str(control.get("application", "solver")), total=end, info="")
 
         def on_step(parser: Any) -> None:
-            st = parser.state if hasattr(parser, "state") else parser
             info = []
-            parcels = getattr(st, "n_parcels", None)
-            co = getattr(st, "courant_max", None)
-            if parcels is not None:
-                info.append(f"parcels {parcels}")
-            if co is not None:
-                info.append(f"Co {co:.3g}")
-            bar.update(task, completed=min(getattr(st, "time", 0.0) or 0.0, end),
+            if parser.n_parcels is not None:
+                info.append(f"parcels {parser.n_parcels}")
+            if parser.courant_max is not None:
+                info.append(f"Co {parser.courant_max:.3g}")
+            bar.update(task, completed=min(parser.current_time or 0.0, end),
                        info="  ".join(info))  # fmt: skip
 
         try:
-            return run_case(case_dir, timeout=timeout, stall_timeout=stall_timeout,
-                            progress=on_step, context=context, alpha_packed=alpha_packed)
+            return run_case(
+                case_dir,
+                timeout=timeout,
+                stall_timeout=stall_timeout,
+                progress=on_step,
+                context=context,
+                alpha_packed=alpha_packed,
+            )
         except OpenFOAMNotFound as err:
             click.echo(str(err), err=True)
             sys.exit(EXIT_FAILED)

@@ -73,7 +73,9 @@ class Patch(_Strict):
 
     name: Word = Field(description="patch name (an OpenFOAM word)")
     faces: list[Face] = Field(min_length=1, description="box faces forming this patch")
-    kind: Literal["wall", "inlet", "outlet", "symmetry", "empty"]
+    kind: Literal["wall", "inlet", "outlet", "symmetry", "empty"] = Field(
+        description="boundary kind"
+    )
     velocity: Vec3 | None = Field(None, description="inlet fluid velocity [m/s] (inlets only)")
     particles: Literal["rebound", "stick", "escape"] | None = Field(
         None, description="what a parcel does on hitting the patch (default by kind)"
@@ -110,7 +112,7 @@ class Domain(_Strict):
         Annotated[int, Field(ge=1, le=2000)],
         Annotated[int, Field(ge=1, le=2000)],
     ] = Field(description="cells along x, y, z")
-    patches: list[Patch] = Field(min_length=1)
+    patches: list[Patch] = Field(min_length=1, description="see [[domain.patches]]")
 
     @field_validator("origin")
     @classmethod
@@ -146,7 +148,9 @@ class Domain(_Strict):
                             f"(cells[{i}] = {self.cells[i]})"
                         )
                     if not {f"{ax}min", f"{ax}max"} <= set(p.faces):
-                        raise ValueError(f"empty patch {p.name!r} must hold both {ax}min and {ax}max")
+                        raise ValueError(
+                            f"empty patch {p.name!r} must hold both {ax}min and {ax}max"
+                        )
         return self
 
     def patch(self, name: str) -> Patch:
@@ -177,12 +181,15 @@ class Fluid(_Strict):
     viscosity: Positive = Field(description="dynamic viscosity [Pa s]")
     velocity: Vec3 = Field((0.0, 0.0, 0.0), description="initial velocity [m/s]")
     gravity: Vec3 = Field((0.0, 0.0, -9.81), description="gravitational acceleration [m/s2]")
-    turbulence: Literal["laminar", "kEpsilon", "kOmegaSST", "realizableKE"] = "laminar"
+    turbulence: Literal["laminar", "kEpsilon", "kOmegaSST", "realizableKE"] = Field(
+        "laminar", description="laminar, or the RAS model of the carrier"
+    )
     turbulence_intensity: Annotated[float, Field(gt=0, le=0.5)] = Field(
         0.05, description="RAS only: inlet/initial turbulence intensity [-]"
     )
     mixing_length: Positive | None = Field(
-        None, description="RAS only: turbulence length scale [m] (default 7 % of the smallest box edge)"
+        None,
+        description="RAS only: turbulence length scale [m] (default 7 % of the smallest box edge)",
     )
 
     @field_validator("velocity", "gravity")
@@ -204,26 +211,26 @@ class NormalSize(_Strict):
     type: Literal["normal"]
     mean: Positive = Field(description="mean diameter [m]")
     std: Positive = Field(description="standard deviation [m]")
-    min: Positive
-    max: Positive
+    min: Positive = Field(description="smallest diameter [m]")
+    max: Positive = Field(description="largest diameter [m]")
 
 
 class UniformSize(_Strict):
     type: Literal["uniform"]
-    min: Positive
-    max: Positive
+    min: Positive = Field(description="smallest diameter [m]")
+    max: Positive = Field(description="largest diameter [m]")
 
 
 class RosinRammlerSize(_Strict):
     type: Literal["RosinRammler", "massRosinRammler"]
     d: Positive = Field(description="characteristic diameter [m]")
     n: Positive = Field(description="spread parameter [-]")
-    min: Positive
-    max: Positive
+    min: Positive = Field(description="smallest diameter [m]")
+    max: Positive = Field(description="largest diameter [m]")
 
 
 SizeDistribution = Annotated[
-    Union[FixedSize, NormalSize, UniformSize, RosinRammlerSize], Field(discriminator="type")
+    FixedSize | NormalSize | UniformSize | RosinRammlerSize, Field(discriminator="type")
 ]
 
 
@@ -232,7 +239,9 @@ class Particles(_Strict):
 
     density: Positive = Field(description="material density [kg/m3]")
     diameter: Positive | None = Field(None, description="diameter [m] (monodisperse)")
-    size_distribution: SizeDistribution | None = None
+    size_distribution: SizeDistribution | None = Field(
+        None, description="a size distribution table instead of `diameter`"
+    )
     sphericity: Annotated[float, Field(gt=0, le=1)] = Field(1.0, description="[-], 1 = sphere")
     youngs_modulus: Positive = Field(1e8, description="Young's modulus [Pa] (collisions)")
     poissons_ratio: Annotated[float, Field(ge=0, lt=0.5)] = Field(0.35, description="[-]")
@@ -274,8 +283,8 @@ class Particles(_Strict):
 
 
 class Box(_Strict):
-    min: Vec3
-    max: Vec3
+    min: Vec3 = Field(description="minimum corner [m]")
+    max: Vec3 = Field(description="maximum corner [m]")
 
     @model_validator(mode="after")
     def _ordered(self) -> Box:
@@ -294,12 +303,14 @@ class FillInjection(_Strict):
     """Parcels placed at t = 0 in a box region at a target particle volume fraction."""
 
     kind: Literal["fill"]
-    region: Box
+    region: Box = Field(description="box to fill, `{ min = [...], max = [...] }` [m]")
     volume_fraction: Annotated[float, Field(gt=0, le=0.64)] = Field(
         description="particle volume fraction in the region [-] (random close packing 0.64 max)"
     )
-    arrangement: Literal["random", "lattice"] = "random"
-    seed: Annotated[int, Field(ge=0)] = 1
+    arrangement: Literal["random", "lattice"] = Field(
+        "random", description="uniform random positions, or a regular lattice"
+    )
+    seed: Annotated[int, Field(ge=0)] = Field(1, description="random seed (reproducible fills)")
     velocity: Vec3 = Field((0.0, 0.0, 0.0), description="initial parcel velocity [m/s]")
 
 
@@ -307,14 +318,14 @@ class PatchInjection(_Strict):
     """Parcels injected through a patch at a particle mass flow rate."""
 
     kind: Literal["patch"]
-    patch: Word
+    patch: Word = Field(description="name of the patch to inject through")
     mass_flow_rate: Positive = Field(description="particle mass flow rate [kg/s]")
     velocity: Vec3 = Field(description="parcel injection velocity [m/s]")
     start: NonNegative = Field(0.0, description="start of injection [s]")
     duration: Positive | None = Field(None, description="[s] (default: until end_time)")
 
 
-Injection = Annotated[Union[FillInjection, PatchInjection], Field(discriminator="kind")]
+Injection = Annotated[FillInjection | PatchInjection, Field(discriminator="kind")]
 
 
 class RunControl(_Strict):
@@ -323,7 +334,9 @@ class RunControl(_Strict):
     end_time: Positive = Field(description="simulated end time [s]")
     write_interval: Positive | None = Field(None, description="[s] (default end_time/10)")
     time_step: Positive | Literal["auto"] = Field("auto", description="[s] or 'auto'")
-    write_format: Literal["binary", "ascii"] = "binary"
+    write_format: Literal["binary", "ascii"] = Field(
+        "binary", description="OpenFOAM output format (binary reads 30-100x faster)"
+    )
     parcel_budget: Annotated[int, Field(ge=10, le=10_000_000)] = Field(
         20_000, description="target number of parcels; sets particles per parcel"
     )
@@ -345,31 +358,50 @@ class RunControl(_Strict):
 class ModelOverrides(_Strict):
     """Choices the user imposes; each wins over the advisor (which says if it disagrees)."""
 
-    solver: Literal["MPPICFoam", "DPMFoam", "icoUncoupledKinematicParcelFoam"] | None = None
-    coupling: Literal["one-way", "two-way", "four-way"] | None = None
-    drag: Literal[
-        "sphereDrag", "WenYuDrag", "ErgunWenYuDrag", "PlessisMasliyahDrag", "nonSphereDrag"
-    ] | None = None
-    collisions: Literal["none", "pairCollision"] | None = None
-    packing: Literal["none", "explicit", "implicit"] | None = None
-    dispersion: Literal["none", "stochasticDispersionRAS", "gradientDispersionRAS"] | None = None
-    particles_per_parcel: Positive | None = None
-    integration: Literal["Euler", "analytical"] | None = None
-    alpha_packed: Annotated[float, Field(gt=0.3, lt=0.75)] | None = None
-    time_step: Positive | None = None
+    solver: Literal["MPPICFoam", "DPMFoam", "icoUncoupledKinematicParcelFoam"] | None = Field(
+        None, description="OpenFOAM solver"
+    )
+    coupling: Literal["one-way", "two-way", "four-way"] | None = Field(
+        None, description="coupling regime"
+    )
+    drag: (
+        Literal["sphereDrag", "WenYuDrag", "ErgunWenYuDrag", "PlessisMasliyahDrag", "nonSphereDrag"]
+        | None
+    ) = Field(None, description="drag law (OpenFOAM v1912 names)")
+    collisions: Literal["none", "pairCollision"] | None = Field(
+        None, description="resolved soft-sphere collisions (DPMFoam)"
+    )
+    packing: Literal["none", "explicit", "implicit"] | None = Field(
+        None, description="MPPIC packing model (MPPICFoam)"
+    )
+    dispersion: Literal["none", "stochasticDispersionRAS", "gradientDispersionRAS"] | None = Field(
+        None, description="turbulent dispersion (needs a RAS carrier)"
+    )
+    particles_per_parcel: Positive | None = Field(None, description="particles in each parcel")
+    integration: Literal["Euler", "analytical"] | None = Field(
+        None, description="parcel velocity integration scheme"
+    )
+    alpha_packed: Annotated[float, Field(gt=0.3, lt=0.75)] | None = Field(
+        None, description="packed-bed particle volume fraction [-]"
+    )
+    time_step: Positive | None = Field(None, description="solver time step [s]")
 
 
 class Scene(_Strict):
     """A complete scene; see docs/scene-format.md for every key, its unit and default."""
 
-    name: Annotated[str, Field(pattern=NAME_PATTERN, max_length=80)]
-    description: Annotated[str, Field(max_length=2000)] = ""
-    domain: Domain
-    fluid: Fluid
-    particles: Particles
-    injection: list[Injection] = Field(min_length=1)
-    run: RunControl
-    model: ModelOverrides = ModelOverrides()
+    name: Annotated[str, Field(pattern=NAME_PATTERN, max_length=80)] = Field(
+        description="scene name (letters, digits, '_', '.', '-')"
+    )
+    description: Annotated[str, Field(max_length=2000)] = Field(
+        "", description="free text for the report (never written into a dictionary)"
+    )
+    domain: Domain = Field(description="see [domain]")
+    fluid: Fluid = Field(description="see [fluid]")
+    particles: Particles = Field(description="see [particles]")
+    injection: list[Injection] = Field(min_length=1, description="see [[injection]]")
+    run: RunControl = Field(description="see [run]")
+    model: ModelOverrides = Field(ModelOverrides(), description="see [model]")
 
     @model_validator(mode="after")
     def _cross_checks(self) -> Scene:
@@ -398,7 +430,10 @@ class Scene(_Strict):
                 "accepts it silently and does nothing (no k, epsilon); set fluid.turbulence to a "
                 f"RAS model ({', '.join(RAS_MODELS)}) or remove model.dispersion"
             )
-        if self.model.solver == "icoUncoupledKinematicParcelFoam" and self.fluid.turbulence != "laminar":
+        if (
+            self.model.solver == "icoUncoupledKinematicParcelFoam"
+            and self.fluid.turbulence != "laminar"
+        ):
             raise ValueError("icoUncoupledKinematicParcelFoam carries a frozen laminar flow only")
         return self
 
@@ -440,10 +475,9 @@ def _allowed_keys(loc: tuple[Any, ...]) -> list[str] | None:
             match = [
                 m
                 for m in members
-                if isinstance(m, type) and issubclass(m, BaseModel)
-                and any(
-                    part in typing.get_args(f.annotation) for f in m.model_fields.values()
-                )
+                if isinstance(m, type)
+                and issubclass(m, BaseModel)
+                and any(part in typing.get_args(f.annotation) for f in m.model_fields.values())
             ]
             if not match:
                 return None
@@ -466,8 +500,17 @@ def _loc_str(loc: tuple[Any, ...]) -> str:
     for part in loc:
         if isinstance(part, int):
             out += f"[{part}]"
-        elif part in ("fill", "patch", "fixedValue", "normal", "uniform", "RosinRammler",
-                      "massRosinRammler", "function-after", "tagged-union"):
+        elif part in (
+            "fill",
+            "patch",
+            "fixedValue",
+            "normal",
+            "uniform",
+            "RosinRammler",
+            "massRosinRammler",
+            "function-after",
+            "tagged-union",
+        ):
             continue  # discriminator tags pydantic inserts into the location
         else:
             out += ("." if out else "") + str(part)
@@ -491,8 +534,7 @@ def _problems(err: ValidationError) -> list[tuple[str, str]]:
             msg = "required field is missing"
         elif e["type"] == "string_pattern_mismatch":
             msg = (
-                "must be a plain name: a letter, then letters, digits or '_' "
-                f"(got {e['input']!r})"
+                f"must be a plain name: a letter, then letters, digits or '_' (got {e['input']!r})"
             )
         elif "input" in e and e["type"] not in ("model_type", "dict_type"):
             shown = repr(e["input"])
@@ -500,7 +542,7 @@ def _problems(err: ValidationError) -> list[tuple[str, str]]:
                 shown = shown[:57] + "..."
             msg = f"{msg} (got {shown})"
         if msg.startswith("Value error, "):
-            msg = msg[len("Value error, "):]
+            msg = msg[len("Value error, ") :]
         problems.append((_loc_str(loc), msg))
     return problems
 

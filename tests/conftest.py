@@ -18,7 +18,7 @@ def openfoam_available() -> bool:
 
 @pytest.fixture(scope="session")
 def of_env() -> dict[str, str]:
-    """Environment in which OpenFOAM v1912 utilities run; fails (not skips) if OpenFOAM is absent."""
+    """Environment for OpenFOAM v1912 utilities; fails (never skips) if OpenFOAM is absent."""
     if not openfoam_available():
         pytest.fail("OpenFOAM v1912 not found: apt-get install openfoam (see README)")
     env = dict(os.environ)

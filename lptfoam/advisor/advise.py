@@ -65,19 +65,25 @@ def scene_quantities(scene: Scene) -> dict[str, Quantity]:
     tau_p = numbers.particle_response_time(d, p.density, f.viscosity)
     note("response_time", "tau_p", tau_p, "s", "Stokes: rho_p d^2 / (18 mu)")
     law = drag_laws.SchillerNaumann()
-    u_t = float(drag_laws.terminal_velocity(law, d, p.density, f.density, f.viscosity, g=g)) if g > 0 else 0.0
+    u_t = (
+        float(drag_laws.terminal_velocity(law, d, p.density, f.density, f.viscosity, g=g))
+        if g > 0
+        else 0.0
+    )
     note("terminal_velocity", "u_t", u_t, "m/s", "Schiller-Naumann force balance")
     u_flow = max(
         [math.sqrt(sum(c * c for c in f.velocity))]
         + [math.sqrt(sum(c * c for c in pt.velocity)) for pt in scene.domain.patches
            if pt.velocity is not None]
     )  # fmt: skip
-    u_inj = max(
-        [0.0] + [math.sqrt(sum(c * c for c in i.velocity)) for i in scene.injection]
-    )
-    u_ref = max(u_flow, u_t, u_inj, 1e-6)
+    u_inj = max([0.0] + [math.sqrt(sum(c * c for c in i.velocity)) for i in scene.injection])
+    up = [-c / g for c in f.gravity] if g > 0 else [0.0, 0.0, 1.0]
+    height = sum(abs(u) * s for u, s in zip(up, scene.domain.size, strict=True))
+    u_fall = min(u_t, math.sqrt(2 * g * height)) if g > 0 else 0.0
+    note("fall_velocity", "u_fall", u_fall, "m/s", "min(u_t, sqrt(2 g H)), H the height along g")
+    u_ref = max(u_flow, u_fall, u_inj, 1e-6)
     note("flow_velocity", "U", u_flow, "m/s", "largest carrier velocity of the scene")
-    note("reference_velocity", "U_ref", u_ref, "m/s", "max(U, u_t, injection speed)")
+    note("reference_velocity", "U_ref", u_ref, "m/s", "max(U, u_fall, injection speed)")
     slip = u_t if u_t > 0 else u_ref
     note("particle_reynolds", "Re_p", numbers.particle_reynolds(f.density, slip, d, f.viscosity),
          source="rho_f u_t d / mu (terminal slip)")  # fmt: skip
@@ -113,8 +119,11 @@ def advise(scene: Scene) -> Plan:
     if alpha <= ONE_WAY_MAX and mass_loading <= 0.1:
         coupling, why, thr = "one-way", "particles too sparse to affect the carrier", "<= 1e-6"
     elif alpha <= TWO_WAY_MAX:
-        coupling, why, thr = "two-way", "particles exchange momentum with the carrier but " \
-            "rarely meet each other", "1e-6 .. 1e-3"
+        coupling, why, thr = (
+            "two-way",
+            "particles exchange momentum with the carrier but rarely meet each other",
+            "1e-6 .. 1e-3",
+        )
     else:
         coupling, why, thr = "four-way", "particle-particle interaction matters", "> 1e-3"
     _decide(plan, "coupling", coupling, m.coupling, why, basis="alpha_p", basis_value=alpha,
@@ -188,8 +197,10 @@ def advise(scene: Scene) -> Plan:
     _decide(plan, "drag", drag, m.drag, why, basis=basis, basis_value=bval, threshold=thr,
             source="OpenFOAM v1912 drag models")  # fmt: skip
     if plan["drag"] != "sphereDrag" and solver == ICO and plan["drag"] != "nonSphereDrag":
-        raise ValueError(f"model.drag = {plan['drag']!r} needs a carrier volume fraction field, "
-                         f"which {ICO} does not have; use sphereDrag or nonSphereDrag")
+        raise ValueError(
+            f"model.drag = {plan['drag']!r} needs a carrier volume fraction field, "
+            f"which {ICO} does not have; use sphereDrag or nonSphereDrag"
+        )
 
     # other forces ----------------------------------------------------------------------------
     ratio = plan.q("density_ratio")
@@ -199,7 +210,9 @@ def advise(scene: Scene) -> Plan:
         forces.append("gravity")
     if ratio < LIGHT_DENSITY_RATIO:
         forces += ["pressureGradient", "virtualMass"]
-    why = "gravity" + (" (applied by the implicit packing model)" if apply_gravity_in_packing else "")
+    why = "gravity" + (
+        " (applied by the implicit packing model)" if apply_gravity_in_packing else ""
+    )
     if ratio < LIGHT_DENSITY_RATIO:
         why += "; light particles: pressure gradient and virtual mass matter"
     else:
@@ -244,10 +257,18 @@ def advise(scene: Scene) -> Plan:
             source="parcel Courant number")  # fmt: skip
     dt = plan["time_step"]
     integ = "analytical" if dt > 0.5 * tau_p else "Euler"
-    _decide(plan, "integration", integ, m.integration,
-            "time step exceeds half the response time: analytical integration stays exact"
-            if integ == "analytical" else "time step resolves the response time",
-            basis="dt / tau_p", basis_value=dt / tau_p, threshold="> 0.5 -> analytical")
+    _decide(
+        plan,
+        "integration",
+        integ,
+        m.integration,
+        "time step exceeds half the response time: analytical integration stays exact"
+        if integ == "analytical"
+        else "time step resolves the response time",
+        basis="dt / tau_p",
+        basis_value=dt / tau_p,
+        threshold="> 0.5 -> analytical",
+    )
     _decide(plan, "max_co", 0.3, None, "parcel Courant limit for OpenFOAM's sub-stepping")
     if plan["collisions"] != "none":
         _collision_parameters(scene, plan)

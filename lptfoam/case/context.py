@@ -129,7 +129,9 @@ def _fields(scene: Scene, solver: str, turb: dict[str, Any]) -> list[dict[str, A
                 {"name": p.name, "type": "fixedFluxPressure", "entries": [("value", 0, True)]}
             )
             for f, lst in turb_patches.items():
-                lst.append({"name": p.name, "type": "fixedValue", "entries": [("value", tv[f], True)]})
+                lst.append(
+                    {"name": p.name, "type": "fixedValue", "entries": [("value", tv[f], True)]}
+                )
             nut_patches.append(
                 {"name": p.name, "type": "calculated", "entries": [("value", 0, True)]}
             )
@@ -139,7 +141,9 @@ def _fields(scene: Scene, solver: str, turb: dict[str, Any]) -> list[dict[str, A
                 "name": p.name, "type": "inletOutlet",
                 "entries": [("phi", phi, False), ("inletValue", zero, True), ("value", zero, True)],
             })  # fmt: skip
-            p_patches.append({"name": p.name, "type": "fixedValue", "entries": [("value", 0, True)]})
+            p_patches.append(
+                {"name": p.name, "type": "fixedValue", "entries": [("value", 0, True)]}
+            )
             for f, lst in turb_patches.items():
                 lst.append({
                     "name": p.name, "type": "inletOutlet",
@@ -243,7 +247,7 @@ def build_context(scene: Scene, plan: Plan, n_procs: int = 1) -> CaseContext:
         "averaging": "dual",
         "integration": plan["integration"],
         "rho0": scene.particles.density,
-        "alpha_max": 0.99,
+        "alpha_max": 0.9,
         "collisions": plan.get("collisions", "none"),
         "youngs_modulus": scene.particles.youngs_modulus,
         "poissons_ratio": scene.particles.poissons_ratio,
@@ -252,8 +256,11 @@ def build_context(scene: Scene, plan: Plan, n_procs: int = 1) -> CaseContext:
         "dispersion": plan.get("dispersion", "none"),
         "patch_interaction": patch_interaction,
         "packing": packing,
-        "isotropy": {"type": plan.get("isotropy", "none"), "alpha_packed": alpha_packed,
-                     "e": scene.particles.restitution},  # fmt: skip
+        "isotropy": {
+            "type": plan.get("isotropy", "none"),
+            "alpha_packed": alpha_packed,
+            "e": scene.particles.restitution,
+        },  # fmt: skip
         "pair": plan.get("pair", {}),
     }
     mesh = {

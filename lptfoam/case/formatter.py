@@ -70,4 +70,6 @@ def foam_value(value: object) -> str:
         return foam_value(value.tolist())
     if isinstance(value, Sequence):
         return "(" + " ".join(foam_value(v) for v in value) + ")"
-    raise UnsafeValueError(f"{type(value).__name__} value {value!r} cannot be written to a dictionary")
+    raise UnsafeValueError(
+        f"{type(value).__name__} value {value!r} cannot be written to a dictionary"
+    )

@@ -48,7 +48,9 @@ def render_files(ctx: CaseContext) -> dict[str, str]:
         "constant/g": render("constant/g.j2", **v),
         "constant/transportProperties": render("constant/transportProperties.j2", **v),
         f"constant/{v['turbulence']['object']}": render("constant/turbulenceProperties.j2", **v),
-        f"constant/{v['cloud_name']}Properties": render("constant/kinematicCloudProperties.j2", **v),
+        f"constant/{v['cloud_name']}Properties": render(
+            "constant/kinematicCloudProperties.j2", **v
+        ),
         "Allrun": render("Allrun.j2", **v),
     }
     if v["decomposition"]["n"] > 1:

@@ -82,7 +82,9 @@ def _profile_figures(m: dict[str, Any]) -> list[dict[str, str]]:
     fig, ax = plt.subplots(figsize=(4.5, 4.5))
     ax.plot(p["alpha_p"], p["height"], label="from parcels")
     if "eulerian_alpha_p" in p:
-        ax.plot(p["eulerian_alpha_p"], p["eulerian_height"], "o--", ms=3, label="1 - alpha_c (cells)")
+        ax.plot(
+            p["eulerian_alpha_p"], p["eulerian_height"], "o--", ms=3, label="1 - alpha_c (cells)"
+        )
     if "alpha_packed" in m:
         ax.axvline(m["alpha_packed"], color="gray", ls=":", label="alpha_packed")
     if "bed_height" in m:
@@ -146,7 +148,7 @@ def _scene_toml(scene: dict[str, Any] | None) -> str:
 
 
 def write_report(case: str | Path, out_dir: str | Path | None = None) -> Path:
-    """Read ``case``, write ``metrics.json`` and ``report.html`` into ``out_dir`` (default: case)."""
+    """Read ``case``; write ``metrics.json`` and ``report.html`` into ``out_dir`` (or ``case``)."""
     case = Path(case).resolve()
     out = Path(out_dir).resolve() if out_dir else case
     out.mkdir(parents=True, exist_ok=True)

@@ -51,8 +51,18 @@ def compute_metrics(results: Results) -> dict[str, Any]:
     plan = _read_json(case / "lptfoam-plan.json")
     scene = _read_json(case / "lptfoam-scene.json")
     run = _read_json(case / "lptfoam-run.json")
-    series: dict[str, list[Any]] = {k: [] for k in (
-        "time", "parcels", "particles", "mass", "mean_velocity", "mean_height", "rms_velocity")}
+    series: dict[str, list[Any]] = {
+        k: []
+        for k in (
+            "time",
+            "parcels",
+            "particles",
+            "mass",
+            "mean_velocity",
+            "mean_height",
+            "rms_velocity",
+        )
+    }
     for snap in results.snapshots:
         if not snap.cloud:
             continue

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import queue
@@ -71,10 +72,8 @@ def read_control(case: Path) -> dict[str, Any]:
     cd = FoamFile(case / "system" / "controlDict")
     out: dict[str, Any] = {}
     for key in ("application", "endTime", "deltaT", "startTime"):
-        try:
+        with contextlib.suppress(KeyError):
             out[key] = cd[key]
-        except KeyError:
-            pass
     return out
 
 
@@ -170,10 +169,8 @@ def _stop(proc: subprocess.Popen[str]) -> None:
         os.killpg(proc.pid, signal.SIGTERM)
         proc.wait(timeout=10)
     except (ProcessLookupError, subprocess.TimeoutExpired):
-        try:
+        with contextlib.suppress(ProcessLookupError):
             os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
 
 
 def run_case(
@@ -215,7 +212,7 @@ def run_case(
     step = run_step(solver, [solver], case, env, timeout=timeout, stall_timeout=stall_timeout,
                     on_line=on_line)  # fmt: skip
     steps.append(step)
-    summary = parser.summary()
+    summary = parser.finish()
     ctx = dict(context or {})
     diag = diagnose(
         step.returncode,
