@@ -113,13 +113,13 @@ def _print_plan(plan: Any, title: str) -> None:
         console.print(f"[yellow]warning[/yellow] {w.topic}: {w.message}")
 
 
-def _generate(scene_path: str, out: str, force: bool) -> Any:
+def _generate(scene_path: str, out: str, force: bool, n_procs: int = 1) -> Any:
     from lptfoam.case.writer import CaseExistsError, write_case
 
     sc = _load_scene_or_exit(scene_path)
     plan = _advise_or_exit(sc)
     try:
-        case = write_case(sc, plan, out, force=force)
+        case = write_case(sc, plan, out, force=force, n_procs=n_procs)
     except CaseExistsError as err:
         click.echo(str(err), err=True)
         sys.exit(EXIT_BAD_INPUT)
@@ -147,8 +147,11 @@ def generate(scene: str, out: str, force: bool) -> None:
 @click.option("--stall-timeout", type=float, default=300.0, show_default=True,
               help="Stop if the solver prints nothing for this long [s].")  # fmt: skip
 @click.option("--no-report", is_flag=True, help="Skip report.html.")
+@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=1, show_default=True,
+              help="MPI ranks (decomposePar, mpirun, reconstructPar).")
+@click.option("--resume", is_flag=True, help="Continue an existing case from its latest time.")
 def run(target: str, out: str | None, force: bool, timeout: float | None,
-        stall_timeout: float, no_report: bool) -> None:  # fmt: skip
+        stall_timeout: float, no_report: bool, n_procs: int, resume: bool) -> None:  # fmt: skip
     """Generate (for a scene file), run and report TARGET (a scene file or a case folder)."""
     path = Path(target)
     context: dict[str, Any] = {}
@@ -156,23 +159,30 @@ def run(target: str, out: str | None, force: bool, timeout: float | None,
     if path.is_file():
         if not out:
             out = str(Path("runs") / path.stem)
-        sc, plan, case = _generate(target, out, force)
-        case_dir = case.path
-        timeout = timeout if timeout is not None else sc.run.timeout
-        context = {
-            "tau_p": plan.q("response_time"),
-            "delta_t": plan["time_step"],
-            "integration": plan["integration"],
-        }
-        if plan.get("packing", "none") != "none":
-            alpha_packed = plan["alpha_packed"]
+        if resume:
+            case_dir = Path(out).resolve()
+            if not (case_dir / "system" / "controlDict").exists():
+                click.echo(f"--resume: {out} holds no case to resume", err=True)
+                sys.exit(EXIT_BAD_INPUT)
+        else:
+            sc, plan, case = _generate(target, out, force, n_procs)
+            case_dir = case.path
+            timeout = timeout if timeout is not None else sc.run.timeout
+            context = {
+                "tau_p": plan.q("response_time"),
+                "delta_t": plan["time_step"],
+                "integration": plan["integration"],
+            }
+            if plan.get("packing", "none") != "none":
+                alpha_packed = plan["alpha_packed"]
     else:
         if not (path / "system" / "controlDict").exists():
             click.echo(f"{target}: not a scene file nor an OpenFOAM case (no system/controlDict)",
                        err=True)  # fmt: skip
             sys.exit(EXIT_BAD_INPUT)
         case_dir = path.resolve()
-    result = _run_with_progress(case_dir, timeout, stall_timeout, context, alpha_packed)
+    result = _run_with_progress(case_dir, timeout, stall_timeout, context, alpha_packed,
+                                n_procs, resume)  # fmt: skip
     console = _console()
     d = result.diagnosis
     if result.ok:
@@ -192,7 +202,8 @@ def run(target: str, out: str | None, force: bool, timeout: float | None,
 
 
 def _run_with_progress(case_dir: Path, timeout: float | None, stall_timeout: float,
-                       context: dict[str, Any], alpha_packed: float | None) -> Any:  # fmt: skip
+                       context: dict[str, Any], alpha_packed: float | None,
+                       n_procs: int = 1, resume: bool = False) -> Any:  # fmt: skip
     from rich.progress import (
         BarColumn,
         Progress,
@@ -202,7 +213,7 @@ def _run_with_progress(case_dir: Path, timeout: float | None, stall_timeout: flo
     )
 
     from lptfoam.run.openfoam import OpenFOAMNotFound
-    from lptfoam.run.runner import read_control, run_case
+    from lptfoam.run.runner import CaseHasResults, read_control, run_case
 
     control = read_control(case_dir)
     end = float(control.get("endTime", 1.0))
@@ -234,10 +245,22 @@ def _run_with_progress(case_dir: Path, timeout: float | None, stall_timeout: flo
                 progress=on_step,
                 context=context,
                 alpha_packed=alpha_packed,
+                n_procs=n_procs,
+                resume=resume,
             )
         except OpenFOAMNotFound as err:
             click.echo(str(err), err=True)
             sys.exit(EXIT_FAILED)
+        except CaseHasResults as err:
+            click.echo(str(err), err=True)
+            sys.exit(EXIT_BAD_INPUT)
+        except KeyboardInterrupt:
+            click.echo(
+                "\ninterrupted: the current time was written; continue with "
+                f"`lptfoam run {case_dir} --resume`",
+                err=True,
+            )
+            sys.exit(130)
 
 
 @main.command()

@@ -58,15 +58,27 @@ def _time_figures(m: dict[str, Any]) -> list[dict[str, str]]:
         ax2.set_ylabel("mean height along -g [m]")
         ax.set_title("Mean particle velocity and height")
         figs.append({"alt": "mean velocity and height over time", "data": _png(fig)})
-    log = m.get("log_series") or {}
-    cols = log.get("columns") if isinstance(log, dict) else None
-    if cols and cols.get("time") and cols.get("courant_max"):
+    cols = m.get("log_series") or {}
+    nan = float("nan")
+    t = cols.get("time") or []
+    if t and any(c is not None for c in cols.get("courant_max", [])):
         fig, ax = plt.subplots(figsize=(5.5, 3.4))
-        ax.semilogy(cols["time"], [c if c else float("nan") for c in cols["courant_max"]])
+        for key, style in (("courant_max", "-"), ("courant_mean", "--")):
+            ax.semilogy(t, [nan if c is None else c for c in cols.get(key, [])], style,
+                        label=key.replace("_", " "))  # fmt: skip
         ax.set_xlabel("time [s]")
-        ax.set_ylabel("Courant number (max)")
+        ax.set_ylabel("Courant number")
+        ax.legend(loc="best")
         ax.set_title("Run health: carrier Courant number")
         figs.append({"alt": "Courant number over time", "data": _png(fig)})
+    exe = cols.get("execution_time") or []
+    if t and len(exe) == len(t) and any(e is not None for e in exe):
+        fig, ax = plt.subplots(figsize=(5.5, 3.4))
+        ax.plot(t, [nan if e is None else e for e in exe])
+        ax.set_xlabel("simulated time [s]")
+        ax.set_ylabel("solver execution time [s]")
+        ax.set_title("Cost: execution time against simulated time")
+        figs.append({"alt": "execution time", "data": _png(fig)})
     return figs
 
 
@@ -136,6 +148,8 @@ def _plan_rows(plan: dict[str, Any] | None) -> dict[str, Any] | None:
         d = dict(d)
         bv = d.get("basis_value")
         d["basis_value_str"] = f"{bv:.4g}" if isinstance(bv, int | float) else ""
+        if isinstance(d.get("value"), float):
+            d["value"] = f"{d['value']:.4g}"
         if isinstance(d.get("value"), dict):
             d["value"] = ", ".join(f"{k} {_fmt(v)}" for k, v in d["value"].items())
             d["advised"] = ""

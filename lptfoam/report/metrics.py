@@ -93,7 +93,8 @@ def compute_metrics(results: Results) -> dict[str, Any]:
             hp = results.mesh.points @ up
             lo, hi = float(hp.min()), float(hp.max())
             cross = float(results.mesh.cell_volumes.sum()) / (hi - lo)
-        centres, alpha = volume_fraction_profile(last.cloud, up, lo, hi, cross, n_bins=60)
+        n_bins = int(min(60, max(10, len(last.cloud.get("d", [])) // 50)))
+        centres, alpha = volume_fraction_profile(last.cloud, up, lo, hi, cross, n_bins=n_bins)
         out["profile"] = {"time": last.time, "height": (centres - lo).tolist(),
                           "alpha_p": alpha.tolist()}  # fmt: skip
         out["alpha_p_max_profile"] = float(alpha.max())
@@ -124,9 +125,27 @@ def compute_metrics(results: Results) -> dict[str, Any]:
     if run is not None:
         out["run"] = run
         out["wall_time"] = run.get("wall_time")
-    series_file = _read_json(case / "lptfoam-series.json")
-    if series_file is not None:
-        out["log_series"] = series_file
+    series_path = case / "lptfoam-series.json"
+    if series_path.exists():
+        out["log_series"] = log_columns(series_path)
+    return out
+
+
+LOG_COLUMNS = ("time", "courant_mean", "courant_max", "n_parcels", "mass_in_system",
+               "execution_time", "subcycles", "alpha_max")  # fmt: skip
+
+
+def log_columns(series_path: Path) -> dict[str, list[float | None]]:
+    """The runner's per-step log series as plain lists (NaN -> None) for plots and JSON."""
+    from lptfoam.run.logparse import read_series_json, to_columns
+
+    cols = to_columns(read_series_json(series_path).records)
+    out: dict[str, list[float | None]] = {}
+    for key in LOG_COLUMNS:
+        if key in cols:
+            out[key] = [
+                None if not np.isfinite(v) else float(v) for v in np.asarray(cols[key], float)
+            ]
     return out
 
 

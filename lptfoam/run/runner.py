@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import json
 import os
 import queue
+import shutil
 import signal
 import subprocess
 import threading
@@ -71,7 +73,7 @@ def read_control(case: Path) -> dict[str, Any]:
 
     cd = FoamFile(case / "system" / "controlDict")
     out: dict[str, Any] = {}
-    for key in ("application", "endTime", "deltaT", "startTime"):
+    for key in ("application", "endTime", "deltaT", "startTime", "startFrom"):
         with contextlib.suppress(KeyError):
             out[key] = cd[key]
     return out
@@ -86,6 +88,7 @@ def run_step(
     timeout: float | None = None,
     stall_timeout: float | None = None,
     on_line: Callable[[str], None] | None = None,
+    on_interrupt: Callable[[subprocess.Popen[str]], None] | None = None,
 ) -> StepResult:
     """Run ``command`` in ``case``; stdout+stderr go to ``case/log.<name>``."""
     log_path = case / f"log.{name}"
@@ -140,7 +143,10 @@ def run_step(
                     break
         except KeyboardInterrupt:
             interrupted = True
-            _stop(proc)
+            if on_interrupt is not None:
+                on_interrupt(proc)
+            else:
+                _stop(proc)
             raise
         finally:
             proc.wait()
@@ -173,6 +179,75 @@ def _stop(proc: subprocess.Popen[str]) -> None:
             os.killpg(proc.pid, signal.SIGKILL)
 
 
+class CaseHasResults(RuntimeError):
+    """The case already holds results; the caller must choose to resume or regenerate."""
+
+
+def _time_dirs(case: Path) -> list[tuple[float, str]]:
+    out = []
+    for p in case.iterdir():
+        if not p.is_dir():
+            continue
+        try:
+            out.append((float(p.name), p.name))
+        except ValueError:
+            continue
+    return sorted(out)
+
+
+def _incomplete_times(case: Path) -> list[str]:
+    """Written times whose file set is smaller than the previous written time's.
+
+    A solver killed while writing leaves a time folder with only some of its files; resuming
+    from it would lose the cloud or a field.
+    """
+    times = _time_dirs(case)
+    bad = []
+    for (_, prev), (_, cur) in zip(times[1:-1], times[2:], strict=False):
+        prev_files = {p.relative_to(case / prev) for p in (case / prev).rglob("*") if p.is_file()}
+        cur_files = {p.relative_to(case / cur) for p in (case / cur).rglob("*") if p.is_file()}
+        if not prev_files <= cur_files:
+            bad.append(cur)
+    return bad
+
+
+def quarantine_incomplete(case: Path) -> list[str]:
+    """Move incomplete time folders to ``.lptfoam-incomplete/`` (kept, never deleted)."""
+    moved = []
+    for name in _incomplete_times(case):
+        dest = case / ".lptfoam-incomplete" / name
+        dest.parent.mkdir(exist_ok=True)
+        if dest.exists():
+            shutil.rmtree(dest)
+        shutil.move(str(case / name), dest)
+        moved.append(name)
+    return moved
+
+
+def _set_control(case: Path, **entries: Any) -> None:
+    from foamlib import FoamFile
+
+    cd = FoamFile(case / "system" / "controlDict")
+    with cd:
+        for k, v in entries.items():
+            cd[k] = v
+
+
+def _graceful_stop(case: Path) -> Callable[[subprocess.Popen[str]], None]:
+    """On Ctrl-C: ask the solver to write the current time and stop (stopAt writeNow)."""
+
+    def stop(proc: subprocess.Popen[str]) -> None:
+        _set_control(case, stopAt="writeNow")
+        try:
+            proc.wait(timeout=120)
+        except (subprocess.TimeoutExpired, KeyboardInterrupt):
+            _stop(proc)
+        finally:
+            _set_control(case, stopAt="endTime")
+
+    return stop
+
+
 def run_case(
     case: str | Path,
     *,
@@ -182,8 +257,16 @@ def run_case(
     progress: ProgressCallback | None = None,
     context: dict[str, Any] | None = None,
     alpha_packed: float | None = None,
+    n_procs: int = 1,
+    resume: bool = False,
 ) -> RunResult:
-    """Mesh (if needed) and solve ``case``; diagnose the outcome; persist run facts."""
+    """Mesh (if needed) and solve ``case``, serial or on ``n_procs`` MPI ranks.
+
+    ``resume`` continues from the latest complete written time (incomplete ones are moved to
+    ``.lptfoam-incomplete/``). Without it, a case that already has results beyond its start
+    time is refused (:class:`CaseHasResults`) rather than silently continued or overwritten.
+    The outcome is diagnosed and written to ``lptfoam-run.json``.
+    """
     case = Path(case).resolve()
     of = of or find_openfoam()
     check_supported(of)
@@ -193,14 +276,45 @@ def run_case(
     end_time = float(control["endTime"]) if "endTime" in control else None
     t0 = time.monotonic()
     steps: list[StepResult] = []
+    parallel = n_procs > 1
+
+    times = _time_dirs(case)
+    proc_times = _time_dirs(case / "processor0") if (case / "processor0").is_dir() else []
+    written = [t for t in (proc_times if parallel else times) if t[0] > 0]
+    if written and not resume:
+        raise CaseHasResults(
+            f"{case} already has results up to t = {written[-1][1]}: resume them with --resume, "
+            "or regenerate the case (lptfoam run SCENE --force)"
+        )
+    if resume:
+        quarantine_incomplete(case)
+        if parallel:
+            for pdir in sorted(case.glob("processor*")):
+                quarantine_incomplete(pdir)
+        if str(control.get("startFrom", "latestTime")) != "latestTime":
+            _set_control(case, startFrom="latestTime")
+
+    def failed(step: StepResult) -> RunResult:
+        summary = parse_log(Path(step.log))
+        diag = diagnose(step.returncode, summary, timed_out=step.timed_out)
+        return _finish(case, solver, steps, diag, t0, summary)
 
     if not (case / "constant" / "polyMesh" / "faces").exists():
-        step = run_step("blockMesh", ["blockMesh"], case, env, timeout=600)
-        steps.append(step)
-        if step.returncode != 0:
-            summary = parse_log(Path(step.log))
-            diag = diagnose(step.returncode, summary, timed_out=step.timed_out)
-            return _finish(case, solver, steps, diag, t0, summary)
+        steps.append(run_step("blockMesh", ["blockMesh"], case, env, timeout=600))
+        if steps[-1].returncode != 0:
+            return failed(steps[-1])
+    command = [solver]
+    if parallel:
+        _ensure_decomposition(case, n_procs)
+        if not (resume and proc_times):
+            steps.append(run_step("decomposePar", ["decomposePar", "-force"], case, env,
+                                  timeout=600))  # fmt: skip
+            if steps[-1].returncode != 0:
+                return failed(steps[-1])
+        mpirun = ["mpirun", "--allow-run-as-root", "-np", str(n_procs)]
+        if n_procs > (os.cpu_count() or 1):
+            mpirun.append("--oversubscribe")
+        command = [*mpirun, solver, "-parallel"]
 
     parser = LogParser()
 
@@ -209,10 +323,25 @@ def run_case(
         if rec is not None and progress is not None:
             progress(parser)
 
-    step = run_step(solver, [solver], case, env, timeout=timeout, stall_timeout=stall_timeout,
-                    on_line=on_line)  # fmt: skip
+    log_name = solver if not resume else f"{solver}.resume{_next_resume_index(case, solver)}"
+    try:
+        step = run_step(log_name, command, case, env, timeout=timeout,
+                        stall_timeout=stall_timeout, on_line=on_line,
+                        on_interrupt=_graceful_stop(case))  # fmt: skip
+    except KeyboardInterrupt:
+        last = parser.current_time
+        diag = Diagnosis(
+            ok=False, kind="interrupted",
+            message=f"stopped by the user at Time = {last}; the current time was written",
+            cause="Ctrl-C", suggestion="continue with: lptfoam run CASE --resume",
+        )  # fmt: skip
+        _finish(case, solver, steps, diag, t0, parser.finish())
+        raise
     steps.append(step)
     summary = parser.finish()
+    if parallel and (case / "processor0").is_dir():
+        steps.append(run_step("reconstructPar", ["reconstructPar", "-newTimes"], case, env,
+                              timeout=1800))  # fmt: skip
     ctx = dict(context or {})
     diag = diagnose(
         step.returncode,
@@ -223,7 +352,48 @@ def run_case(
         alpha_packed=alpha_packed,
         context=ctx,
     )
+    if parallel and steps[-1].name == "reconstructPar" and steps[-1].returncode != 0 and diag.ok:
+        diag = dataclasses.replace(
+            diag, ok=False, kind="fatal_error",
+            message=f"reconstructPar failed (exit {steps[-1].returncode}); see log.reconstructPar",
+        )  # fmt: skip
     return _finish(case, solver, steps, diag, t0, summary)
+
+
+def _next_resume_index(case: Path, solver: str) -> int:
+    k = 1
+    while (case / f"log.{solver}.resume{k}").exists():
+        k += 1
+    return k
+
+
+def _ensure_decomposition(case: Path, n_procs: int) -> None:
+    """Write (or fix) system/decomposeParDict for ``n_procs`` subdomains, method simple.
+
+    scotch, metis and kahip are stubs in Debian's v1912, so only simple/hierarchical work.
+    """
+    from foamlib import FoamFile
+
+    path = case / "system" / "decomposeParDict"
+    if path.exists():
+        d = FoamFile(path)
+        if d.get("numberOfSubdomains") == n_procs and d.get("method") in ("simple", "hierarchical"):
+            return
+    from lptfoam.case.context import _split
+    from lptfoam.results.mesh import read_mesh
+
+    cells = (n_procs, 1, 1)
+    try:
+        mesh = read_mesh(case)
+        extent = mesh.points.max(axis=0) - mesh.points.min(axis=0)
+        cells = tuple(int(max(1, round(e / extent.max() * 100))) for e in extent)  # type: ignore
+    except Exception:  # no readable mesh yet: split along x
+        pass
+    split = _split(n_procs, cells)  # type: ignore[arg-type]
+    from lptfoam.case.render import render
+
+    path.write_text(render("system/decomposeParDict.j2",
+                           decomposition={"n": n_procs, "split": split}))  # fmt: skip
 
 
 def _finish(
