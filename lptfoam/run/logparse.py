@@ -1,0 +1,1126 @@
+"""Incremental parser for OpenFOAM v1912 solver logs.
+
+Solvers: MPPICFoam, DPMFoam, icoUncoupledKinematicParcelFoam.
+
+Usable live (feed one line at a time while the solver runs) or on a finished log::
+
+    parser = LogParser()
+    for line in proc.stdout:
+        rec = parser.feed(line)        # a StepRecord each time a time step completes
+    summary = parser.finish()          # LogSummary (flushes a half-written last step)
+
+    summary = parse_log("log.MPPICFoam")              # path, or the log text itself
+    summary = parse_log(stdout_text, stderr=stderr_text)
+
+Format facts (tested on the installed v1912, see docs/reference):
+
+* ``Courant Number mean: a max: b`` (and ``deltaT = x`` with adjustTimeStep) are printed *before*
+  the ``Time = t`` line they belong to; icoUncoupledKinematicParcelFoam prints no Courant line.
+* A step ends with ``ExecutionTime = 1.19 s  ClockTime = 2 s``.
+* The cloud block (``Current number of parcels`` ... ``Max cell volume fraction``) is global in
+  parallel runs; only the master prints it.  Parallel error output is prefixed ``[N] `` on every
+  rank: lines of ranks other than 0 never feed step data, and warnings / fatal errors / stack
+  traces are de-duplicated across ranks.
+* Parcel fates are cumulative: a patch ``escape`` removes the parcel from the system, a ``stick``
+  parcel stays in the system (inactive), so ``mass in system + escaped mass == injected mass``.
+
+Memory is O(1) per line apart from the list of step records (bounded buffers elsewhere).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import signal as _signal
+from collections import deque
+from collections.abc import Iterable
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "FatalError",
+    "FoamWarning",
+    "LogParser",
+    "LogSummary",
+    "StepRecord",
+    "parse_log",
+    "read_series_json",
+    "to_columns",
+    "write_series_json",
+]
+
+SERIES_FORMAT = "lptfoam-logseries/1"
+
+# --------------------------------------------------------------------------------------------
+# data classes
+
+
+@dataclass
+class StepRecord:
+    """One solver time step.  Fields are None when the solver did not print them."""
+
+    index: int  # 1-based step counter within this log
+    time: float
+    delta_t: float | None = None  # printed "deltaT = " (adjustTimeStep) or time difference
+    courant_mean: float | None = None
+    courant_max: float | None = None
+    n_parcels: int | None = None
+    mass_in_system: float | None = None
+    linear_momentum: float | None = None  # |Linear momentum|
+    kinetic_energy: float | None = None  # Linear kinetic energy
+    rotational_kinetic_energy: float | None = None  # DPMFoam / icoUncoupled
+    particles_per_parcel: float | None = None
+    parcels_added: int = 0  # "Added N new parcels" summed over injectors, this step
+    parcels_injected_total: int | None = None  # sum over injectors of cumulative "parcels added"
+    mass_injected_total: float | None = None  # sum over injectors of cumulative "mass introduced"
+    alpha_min: float | None = None  # Min cell volume fraction (MPPIC)
+    alpha_max: float | None = None  # Max cell volume fraction (MPPIC)
+    min_dense_parcels: int | None = None  # Min dense number of parcels (MPPIC)
+    subcycles: int | None = None  # "N move-collide subCycles" (pairCollision)
+    continuity_sum_local: float | None = None  # largest "sum local" of the step
+    execution_time: float | None = None
+    clock_time: float | None = None
+    # fates["system"]["escape"] = (number, mass); fates["<patch>"]["escape"|"stick"] = (n, m)
+    fates: dict[str, dict[str, tuple[int, float]]] = field(default_factory=dict)
+    injectors: dict[str, tuple[int, float]] = field(default_factory=dict)
+    has_nan: bool = False
+    complete: bool = True  # False when the log stopped inside this step
+
+    def _escape(self, i: int) -> float:
+        patches = sum(
+            v[i]
+            for p, d in self.fates.items()
+            if p != "system"
+            for k, v in d.items()
+            if k == "escape"
+        )
+        system = self.fates.get("system", {}).get("escape", (0, 0.0))[i]
+        return max(patches, system)
+
+    @property
+    def escaped_number(self) -> int:
+        """Parcels removed from the system by escape.
+
+        v1912 counts an escape through a non-wall patch both in its patch block and in
+        "Parcel fate: system" (injectionChannel: 1113 and 1113) but an escape through a wall
+        patch only in the patch block (column: 59 and 0), so the larger of the two is used.
+        """
+        return int(self._escape(0))
+
+    @property
+    def escaped_mass(self) -> float:
+        return float(self._escape(1))
+
+    @property
+    def stuck_mass(self) -> float:
+        """Mass of stuck parcels; these stay in the system (already in ``mass_in_system``)."""
+        return sum(v[1] for d in self.fates.values() for k, v in d.items() if k == "stick")
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["fates"] = {p: {k: list(v) for k, v in fd.items()} for p, fd in self.fates.items()}
+        d["injectors"] = {k: list(v) for k, v in self.injectors.items()}
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> StepRecord:
+        kw: dict[str, Any] = {}
+        for f in fields(cls):
+            if f.name not in d:
+                continue
+            v = d[f.name]
+            if f.name == "fates":
+                v = {
+                    p: {k: (int(x[0]), _float(x[1])) for k, x in fd.items()} for p, fd in v.items()
+                }
+            elif f.name == "injectors":
+                v = {k: (int(x[0]), _float(x[1])) for k, x in v.items()}
+            elif isinstance(v, str):  # non-finite floats are stored as strings
+                v = _float(v)
+            kw[f.name] = v
+        return cls(**kw)
+
+
+@dataclass
+class FatalError:
+    """A ``--> FOAM FATAL ERROR`` / ``--> FOAM FATAL IO ERROR`` block."""
+
+    io: bool  # FATAL IO ERROR
+    message: str  # the lines between the header and "From function", cleaned
+    file: str | None = None  # "file: <file> from line A to line B" (dictionary scope split off)
+    scope: str | None = None  # dictionary scope after the file name, e.g. "subModels"
+    line_start: int | None = None
+    line_end: int | None = None
+    function: str | None = None  # "From function ..."
+    source: str | None = None  # "in file X at line N."
+    rank: int | None = None  # parallel rank that printed it (None: serial / unprefixed)
+
+    @property
+    def location(self) -> str | None:
+        if self.file is None:
+            return None
+        loc = self.file + (f" ({self.scope})" if self.scope else "")
+        if self.line_start is not None:
+            if self.line_end is not None and self.line_end != self.line_start:
+                loc += f" lines {self.line_start}-{self.line_end}"
+            else:
+                loc += f" line {self.line_start}"
+        return loc
+
+    @property
+    def text(self) -> str:
+        head = "FOAM FATAL IO ERROR" if self.io else "FOAM FATAL ERROR"
+        s = f"{head}: {self.message}"
+        if self.location:
+            s += f"\n[{self.location}]"
+        return s
+
+
+@dataclass
+class FoamWarning:
+    message: str
+    count: int = 1
+    function: str | None = None
+
+
+@dataclass
+class LogSummary:
+    solver: str | None = None  # from "Exec   : MPPICFoam -parallel"
+    exec_line: str | None = None
+    version: str | None = None  # "1912" from "Build  : OPENFOAM=1912 patch=200626"
+    build: str | None = None
+    n_procs: int | None = None
+    trap_fpe: bool | None = None  # header "trapFpe: ... enabled"; False if header ends without it
+    header: dict[str, str] = field(default_factory=dict)
+    records: list[StepRecord] = field(default_factory=list)
+    ended: bool = False  # final "End"
+    finalised_parallel: bool = False  # "Finalising parallel run"
+    fatal: FatalError | None = None  # first fatal error block
+    fatal_count: int = 0  # distinct fatal messages
+    exit_message: str | None = None  # "FOAM exiting" / "FOAM aborting" / "FOAM parallel run ..."
+    warnings: list[FoamWarning] = field(default_factory=list)
+    stack_trace: bool = False  # "#0  Foam::error::printStack"
+    stack_frames: list[str] = field(default_factory=list)  # function names of the first trace
+    floating_point_exception: bool = False  # sigFpe handler / MPI "Floating point exception"
+    signal: str | None = None  # "SIGFPE", "SIGSEGV", ... from OpenFOAM's handler or mpirun
+    mpi_abort: bool = False
+    has_nan: bool = False
+    nan_count: int = 0  # lines with nan/inf numbers
+    first_nan_line: str | None = None
+    first_nan_time: float | None = None
+    trailing_courant_max: float | None = None  # Courant printed but its Time line never came
+    trailing_courant_mean: float | None = None
+    last_phase: str | None = None  # "setup", "cloud", "carrier", "step_end", "end"
+    cloud_dimensions: str | None = None  # "3-D" / "2-D"
+    mass_digits: int | None = None  # most significant digits of a cloud value (writePrecision)
+    tail: list[str] = field(default_factory=list)  # last non-blank lines
+    n_lines: int = 0
+
+    # convenience -----------------------------------------------------------------------
+    @property
+    def n_steps(self) -> int:
+        return len(self.records)
+
+    @property
+    def last(self) -> StepRecord | None:
+        return self.records[-1] if self.records else None
+
+    @property
+    def last_time(self) -> float | None:
+        return self.records[-1].time if self.records else None
+
+    @property
+    def courant_max(self) -> float | None:
+        """Largest Courant max anywhere in the log (incl. one printed before a crash)."""
+        vals = [r.courant_max for r in self.records if r.courant_max is not None]
+        if self.trailing_courant_max is not None:
+            vals.append(self.trailing_courant_max)
+        vals = [v for v in vals if not math.isnan(v)]
+        return max(vals) if vals else None
+
+    @property
+    def courant_series(self) -> list[float]:
+        vals = [r.courant_max for r in self.records if r.courant_max is not None]
+        if self.trailing_courant_max is not None:
+            vals.append(self.trailing_courant_max)
+        return vals
+
+    @property
+    def alpha_max(self) -> float | None:
+        vals = [r.alpha_max for r in self.records if r.alpha_max is not None]
+        vals = [v for v in vals if not math.isnan(v)]
+        return max(vals) if vals else None
+
+    @property
+    def subcycles_max(self) -> int | None:
+        vals = [r.subcycles for r in self.records if r.subcycles is not None]
+        return max(vals) if vals else None
+
+    @property
+    def warning_count(self) -> int:
+        return sum(w.count for w in self.warnings)
+
+    def to_dict(self) -> dict[str, Any]:
+        d: dict[str, Any] = {}
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if f.name == "records":
+                v = [r.to_dict() for r in v]
+            elif f.name == "fatal":
+                v = asdict(v) if v is not None else None
+            elif f.name == "warnings":
+                v = [asdict(w) for w in v]
+            d[f.name] = v
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> LogSummary:
+        kw: dict[str, Any] = {}
+        for f in fields(cls):
+            if f.name not in d:
+                continue
+            v = d[f.name]
+            if f.name == "records":
+                v = [StepRecord.from_dict(r) for r in v]
+            elif f.name == "fatal":
+                v = FatalError(**v) if v is not None else None
+            elif f.name == "warnings":
+                v = [FoamWarning(**w) for w in v]
+            elif isinstance(v, str) and f.name in _FLOAT_SUMMARY_FIELDS:
+                v = _float(v)
+            kw[f.name] = v
+        return cls(**kw)
+
+
+_FLOAT_SUMMARY_FIELDS = {"first_nan_time", "trailing_courant_max", "trailing_courant_mean"}
+
+# --------------------------------------------------------------------------------------------
+# regular expressions
+
+_NUM = r"[-+]?(?:nan|inf(?:inity)?|(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)"
+_RANK = re.compile(r"^\[(\d+)\] ?")
+_GLUED = re.compile(r"\[\d+\] ?$")
+_COURANT = re.compile(rf"^Courant Number mean: ({_NUM}) max: ({_NUM})")
+_DELTAT = re.compile(rf"^deltaT = ({_NUM})")
+_TIME = re.compile(rf"^Time = ({_NUM})\s*$")
+_EXEC = re.compile(rf"^ExecutionTime = ({_NUM}) s\s+ClockTime = ({_NUM}) s")
+_CLOUDVAL = re.compile(r"^\s+([A-Za-z|][A-Za-z |]*?[A-Za-z|])\s+= (.*)$")
+_ADDED = re.compile(r"^\s+Added (\d+) new parcels")
+_SUBCYC = re.compile(r"^\s+(\d+) move-collide subCycles")
+_INJECTOR = re.compile(r"^\s+Injector (.+):\s*$")
+_FATE = re.compile(r"^\s+Parcel fate:?\s*(?:patch )?(.*?)\s*\(number, mass\)\s*$")
+_DASH = re.compile(rf"^\s+- (.+?)\s+= ({_NUM}),? ?({_NUM})?\s*$")
+_CONT = re.compile(rf"^time step continuity errors : sum local = ({_NUM})")
+_SOLVING = re.compile(r"^Solving (\S+) cloud ")
+_NANINF = re.compile(r"(?<![\w.])[-+]?(?:nan|inf)(?![\w.])")
+_FATAL = re.compile(r"--> FOAM FATAL (IO )?ERROR\s*:?\s*(.*)$")
+_WARNING = re.compile(r"--> FOAM Warning\s*:?\s*(.*)$")
+_FILELOC = re.compile(r"^\s*file:\s*(.+?)\s+(?:from line (\d+) to line (\d+)|at line (\d+))\.?\s*$")
+_FROMFN = re.compile(r"^\s*From (?:function )?(.*)$")
+_INFILE = re.compile(r"^\s*in file (.*)$")
+_EXITING = re.compile(r"^(FOAM (?:parallel run )?(?:exiting|aborting))\s*$")
+_STACK = re.compile(r"#(\d+)\s+(.*)$")
+_MPI_SIG = re.compile(r"(?:exited on signal|Signal:)\s*(?:[A-Za-z ]*\()?(\d+)")
+_MPI_SIG2 = re.compile(r"Signal: [^(]*\((\d+)\)")
+_HEADER = re.compile(r"^([A-Za-z/]+[A-Za-z/ ]*?)\s*:\s*(.*)$")
+_HEADER_KEYS = {
+    "Build",
+    "Arch",
+    "Exec",
+    "Date",
+    "Time",
+    "Host",
+    "PID",
+    "I/O",
+    "Case",
+    "nProcs",
+    "trapFpe",
+    "fileModificationChecking",
+    "allowSystemOperations",
+}
+_SIGHANDLERS = {
+    "sigFpe::sigHandler": "SIGFPE",
+    "sigSegv::sigHandler": "SIGSEGV",
+    "sigInt::sigHandler": "SIGINT",
+    "sigQuit::sigHandler": "SIGQUIT",
+    "sigStopAtWriteNow::sigHandler": "SIGTERM",
+    "sigWriteNow::sigHandler": "SIGUSR1",
+}
+
+_MAX_LINE = 20000  # characters of one line that are looked at
+_MAX_BLOCK = 200  # lines kept from a fatal block
+_MAX_WARNINGS = 500  # distinct warning messages kept
+_MAX_FRAMES = 60
+_TAIL = 20
+
+
+def _float(s: str | float | int | None) -> float | None:
+    if s is None:
+        return None
+    if isinstance(s, (int, float)):
+        return float(s)
+    try:
+        return float(s)
+    except ValueError:
+        return float("nan")
+
+
+def _int(s: str) -> int | None:
+    try:
+        return int(s)
+    except ValueError:
+        f = _float(s)
+        return int(f) if f is not None and math.isfinite(f) else None
+
+
+def _sig_name(num: int) -> str:
+    try:
+        return _signal.Signals(num).name
+    except ValueError:
+        return f"signal {num}"
+
+
+# --------------------------------------------------------------------------------------------
+# the parser
+
+
+class LogParser:
+    """Line-by-line state machine.  ``feed`` returns a StepRecord when a step completes."""
+
+    def __init__(self) -> None:
+        self._s = LogSummary()
+        self._cur: StepRecord | None = None
+        self._pending_courant: tuple[float | None, float | None] | None = None
+        self._pending_dt: float | None = None
+        self._pending_nan = False
+        self._ctx: tuple[str, str] | None = None  # ("injector"|"fate", name)
+        self._in_header = True
+        self._in_loop = False
+        # open fatal blocks per rank (parallel ranks print theirs at the same time, interleaved);
+        # unprefixed lines belong to the rank that printed last
+        self._fatals: dict[int | None, dict[str, Any]] = {}
+        self._last_rank: int | None = None
+        self._fatal_seen: set[str] = set()
+        self._fatal_key: str | None = None  # key of the block kept in summary.fatal
+        # warning block
+        self._warn: dict[str, Any] | None = None
+        # (message, function) -> (index in summary.warnings, {rank: count})
+        self._warn_counts: dict[tuple[str, str], tuple[int, dict[int, int]]] = {}
+        self._stack_rank: int | None | str = "unset"
+        self._tail: deque[str] = deque(maxlen=_TAIL)
+
+    # -- public state ----------------------------------------------------------------------
+    @property
+    def summary(self) -> LogSummary:
+        """Live summary (records so far; the step in progress is not included)."""
+        self._s.tail = list(self._tail)
+        return self._s
+
+    @property
+    def records(self) -> list[StepRecord]:
+        return self._s.records
+
+    @property
+    def current(self) -> StepRecord | None:
+        """The step being parsed (its Time line was seen, its ExecutionTime line not yet)."""
+        return self._cur
+
+    @property
+    def current_time(self) -> float | None:
+        if self._cur is not None:
+            return self._cur.time
+        return self._s.last_time
+
+    @property
+    def n_steps(self) -> int:
+        return len(self._s.records)
+
+    @property
+    def courant_max(self) -> float | None:
+        """Most recent Courant max (also one printed for a step that has not started yet)."""
+        if self._pending_courant is not None:
+            return self._pending_courant[1]
+        if self._cur is not None and self._cur.courant_max is not None:
+            return self._cur.courant_max
+        last = self._s.last
+        return last.courant_max if last else None
+
+    @property
+    def n_parcels(self) -> int | None:
+        for r in (self._cur, self._s.last):
+            if r is not None and r.n_parcels is not None:
+                return r.n_parcels
+        return None
+
+    @property
+    def has_nan(self) -> bool:
+        return self._s.has_nan
+
+    @property
+    def ended(self) -> bool:
+        return self._s.ended
+
+    @property
+    def fatal(self) -> FatalError | None:
+        return self._s.fatal
+
+    @property
+    def failed(self) -> bool:
+        """A fatal error, a signal handler stack trace or an MPI abort was seen."""
+        s = self._s
+        return bool(s.fatal or s.stack_trace or s.floating_point_exception or s.mpi_abort)
+
+    @property
+    def solver(self) -> str | None:
+        return self._s.solver
+
+    @property
+    def phase(self) -> str | None:
+        return self._s.last_phase
+
+    # -- feeding ---------------------------------------------------------------------------
+    def feed(self, line: str) -> StepRecord | None:
+        """Parse one line (a trailing newline is fine; embedded newlines are split)."""
+        if "\n" in line.rstrip("\r\n"):
+            rec = None
+            for part in line.splitlines():
+                r = self._feed1(part)
+                rec = r or rec
+            return rec
+        return self._feed1(line)
+
+    def feed_lines(self, lines: Iterable[str]) -> list[StepRecord]:
+        out = []
+        for ln in lines:
+            r = self._feed1(ln)
+            if r is not None:
+                out.append(r)
+        return out
+
+    def finish(self) -> LogSummary:
+        """End of input: flush a step that was cut off and close open blocks."""
+        self._close_warning()
+        self._close_all_fatal()
+        if self._cur is not None:
+            self._cur.complete = False
+            self._complete_step()
+        if self._pending_courant is not None:
+            self._s.trailing_courant_mean, self._s.trailing_courant_max = self._pending_courant
+            self._pending_courant = None
+        if self._in_header and self._s.build is not None and self._s.trap_fpe is None:
+            self._s.trap_fpe = False
+        return self.summary
+
+    # -- internals -------------------------------------------------------------------------
+    def _feed1(self, raw: str) -> StepRecord | None:
+        s = self._s
+        s.n_lines += 1
+        line = raw.rstrip("\r\n")
+        if len(line) > _MAX_LINE:
+            line = line[:_MAX_LINE]
+        rank: int | None = None
+        m = _RANK.match(line)
+        if m:
+            rank = int(m.group(1))
+            line = line[m.end() :]
+            self._last_rank = rank
+        if line.endswith(("] ", "]")) and "[" in line:  # another rank's prefix glued on
+            line = _GLUED.sub("", line)
+        stripped = line.strip()
+        frank = rank if rank is not None else self._last_rank  # owner for fatal blocks
+        if stripped:
+            self._tail.append(stripped if rank is None else f"[{rank}] {stripped}")
+
+        # stack trace lines (anywhere in the line: parallel traces interleave)
+        if (
+            "#" in line
+            and ("Foam::" in line or " in /" in line or "??" in line)
+            and self._stack_line(line, rank)
+        ):
+            return None
+        if "printStack" in line:
+            self._stack_start(rank)
+            return None
+
+        # fatal / warning blocks
+        if "--> FOAM" in line:
+            mf = _FATAL.search(line)
+            if mf:
+                self._close_warning()
+                self._close_fatal(frank)
+                self._fatals[frank] = {
+                    "io": bool(mf.group(1)),
+                    "rank": frank,
+                    "lines": [mf.group(2)] if mf.group(2).strip() else [],
+                    "stage": "msg",
+                }
+                return None
+            mw = _WARNING.search(line)
+            if mw:
+                self._close_warning()
+                self._warn = {"rank": rank, "lines": [mw.group(1)] if mw.group(1) else []}
+                return None
+        if frank in self._fatals and self._fatal_line(self._fatals[frank], line, stripped):
+            return None
+        if self._warn is not None:
+            if rank == self._warn["rank"] and line[:1].isspace() and stripped:
+                if len(self._warn["lines"]) < 30:
+                    self._warn["lines"].append(stripped)
+                return None
+            self._close_warning()
+
+        me = _EXITING.match(stripped)
+        if me:
+            s.exit_message = s.exit_message or me.group(1)
+            return None
+        if "MPI_ABORT was invoked" in line:
+            s.mpi_abort = True
+            return None
+        if "Floating point exception" in line and ("Signal:" in line or "exited on" in line):
+            s.floating_point_exception = True
+        if "exited on signal" in line or line.startswith("[") and "Signal:" in line:
+            ms = _MPI_SIG2.search(line) or _MPI_SIG.search(line)
+            if ms and s.signal is None:
+                s.signal = _sig_name(int(ms.group(1)))
+            return None
+
+        # only the master (unprefixed or rank 0) feeds header and step data
+        if rank not in (None, 0):
+            return None
+        if self._in_header and self._header_line(stripped):
+            return None
+        return self._step_line(line, stripped)
+
+    def _header_line(self, stripped: str) -> bool:
+        s = self._s
+        m = _HEADER.match(stripped)
+        if m and m.group(1) in _HEADER_KEYS:
+            key, val = m.group(1), m.group(2).strip()
+            if key == "Time" and not val[:1].isdigit():  # not the header clock "Time   : 05:29"
+                return False
+            s.header[key] = val
+            if key == "Build":
+                s.build = val
+                mv = re.search(r"OPENFOAM=(\d+)", val) or re.search(r"\bv(\d{4})\b", val)
+                if mv:
+                    s.version = mv.group(1)
+            elif key == "Exec":
+                s.exec_line = val
+                s.solver = val.split()[0] if val else None
+            elif key == "nProcs":
+                s.n_procs = _int(val)
+            elif key == "trapFpe":
+                s.trap_fpe = "enabled" in val.lower()
+            return True
+        if stripped.startswith("// * * *") or stripped in ("Create time", "Starting time loop"):
+            self._end_header()
+        return False
+
+    def _end_header(self) -> None:
+        self._in_header = False
+        if self._s.build is not None and self._s.trap_fpe is None:
+            self._s.trap_fpe = False
+        if self._s.last_phase is None:
+            self._s.last_phase = "setup"
+
+    def _step_line(self, line: str, stripped: str) -> StepRecord | None:
+        s = self._s
+        cur = self._cur
+        if not stripped:
+            return None
+        c0 = stripped[0]
+
+        # nan / inf anywhere in numeric output of the time loop
+        if self._in_loop and ("nan" in line or "inf" in line) and _NANINF.search(line):
+            s.nan_count += 1
+            if not s.has_nan:
+                s.has_nan = True
+                s.first_nan_line = stripped[:300]
+                s.first_nan_time = cur.time if cur is not None else None
+            if cur is not None:
+                cur.has_nan = True
+            else:
+                self._pending_nan = True
+
+        if c0 == "C" and stripped.startswith("Courant Number"):
+            m = _COURANT.match(stripped)
+            if m:
+                self._in_loop = True
+                self._in_header = False
+                rec = None
+                if cur is not None:  # a step without ExecutionTime line: close it
+                    rec = self._complete_step()
+                self._pending_courant = (_float(m.group(1)), _float(m.group(2)))
+                return rec
+        if c0 == "d" and stripped.startswith("deltaT"):
+            m = _DELTAT.match(stripped)
+            if m:
+                self._pending_dt = _float(m.group(1))
+                return None
+        if c0 == "T" and stripped.startswith("Time = "):
+            m = _TIME.match(stripped)
+            if m:
+                return self._start_step(_float(m.group(1)) or 0.0)
+        if c0 == "E":
+            if stripped.startswith("ExecutionTime"):
+                m = _EXEC.match(stripped)
+                if m and cur is not None:
+                    cur.execution_time = _float(m.group(1))
+                    cur.clock_time = _float(m.group(2))
+                    s.last_phase = "step_end"
+                    return self._complete_step()
+                return None
+            if stripped == "End":
+                rec = self._complete_step() if cur is not None else None
+                s.ended = True
+                s.last_phase = "end"
+                return rec
+            if stripped.startswith("Evolving "):
+                s.last_phase = "cloud"
+                return None
+        if c0 == "F" and stripped == "Finalising parallel run":
+            s.finalised_parallel = True
+            return None
+        if c0 == "S":
+            if stripped == "Starting time loop":
+                self._in_loop = True
+                self._end_header()
+                return None
+            m = _SOLVING.match(stripped)
+            if m:
+                s.cloud_dimensions = s.cloud_dimensions or m.group(1)
+                s.last_phase = "cloud"
+                return None
+        if c0 == "P" and stripped.startswith("PIMPLE"):
+            s.last_phase = "carrier"
+            return None
+        if c0 == "t" and stripped.startswith("time step continuity"):
+            m = _CONT.match(stripped)
+            if m and cur is not None:
+                v = _float(m.group(1))
+                if v is not None and (
+                    cur.continuity_sum_local is None or not v <= cur.continuity_sum_local
+                ):
+                    cur.continuity_sum_local = v
+            return None
+
+        if cur is None or not line[:1].isspace():
+            if not line[:1].isspace():
+                self._ctx = None
+            return None
+
+        # indented lines inside a step: cloud block
+        if c0 == "-":
+            if self._ctx is None:
+                return None
+            m = _DASH.match(line)
+            if not m:
+                return None
+            kind, name = self._ctx
+            key = m.group(1).strip()
+            a, b = m.group(2), m.group(3)
+            if kind == "fate" and b is not None:
+                cur.fates.setdefault(name, {})[key] = (_int(a) or 0, _float(b) or 0.0)
+            elif kind == "injector":
+                n0, m0 = cur.injectors.get(name, (0, 0.0))
+                if key == "parcels added":
+                    cur.injectors[name] = (_int(a) or 0, m0)
+                elif key == "mass introduced":
+                    cur.injectors[name] = (n0, _float(a) or 0.0)
+            return None
+        self._ctx = None
+        if c0 == "A" and stripped.startswith("Added"):
+            m = _ADDED.match(line)
+            if m:
+                cur.parcels_added += int(m.group(1))
+                return None
+        if c0.isdigit():
+            m = _SUBCYC.match(line)
+            if m:
+                n = int(m.group(1))
+                cur.subcycles = n if cur.subcycles is None else max(cur.subcycles, n)
+            return None
+        if c0 == "I" and stripped.startswith("Injector"):
+            m = _INJECTOR.match(line)
+            if m:
+                self._ctx = ("injector", m.group(1).strip())
+                cur.injectors.setdefault(m.group(1).strip(), (0, 0.0))
+                return None
+        if c0 == "P" and stripped.startswith("Parcel fate"):
+            m = _FATE.match(line)
+            if m:
+                name = m.group(1).strip() or "patches"
+                self._ctx = ("fate", name)
+                cur.fates.setdefault(name, {})
+                return None
+        if "=" in stripped:
+            m = _CLOUDVAL.match(line)
+            if m:
+                self._cloud_value(cur, m.group(1).strip(), m.group(2).strip())
+        return None
+
+    def _cloud_value(self, cur: StepRecord, key: str, val: str) -> None:
+        if key == "Current number of parcels":
+            cur.n_parcels = _int(val)
+        elif key == "Current mass in system":
+            cur.mass_in_system = _float(val)
+            self._digits(val)
+        elif key == "|Linear momentum|":
+            cur.linear_momentum = _float(val)
+            self._digits(val)
+        elif key == "Linear kinetic energy":
+            cur.kinetic_energy = _float(val)
+            self._digits(val)
+        elif key == "Rotational kinetic energy":
+            cur.rotational_kinetic_energy = _float(val)
+        elif key == "Average particle per parcel":
+            cur.particles_per_parcel = _float(val)
+        elif key == "Min cell volume fraction":
+            cur.alpha_min = _float(val)
+        elif key == "Max cell volume fraction":
+            cur.alpha_max = _float(val)
+        elif key == "Min dense number of parcels":
+            cur.min_dense_parcels = _int(val)
+
+    def _digits(self, val: str) -> None:
+        """Track the printed precision (writePrecision; trailing zeros are not printed)."""
+        mant = val.lstrip("+-").split("e")[0].split("E")[0].replace(".", "").lstrip("0")
+        if mant.isdigit() and len(mant) > (self._s.mass_digits or 0):
+            self._s.mass_digits = len(mant)
+
+    def _start_step(self, t: float) -> StepRecord | None:
+        rec = None
+        if self._cur is not None:  # previous step had no ExecutionTime line
+            rec = self._complete_step()
+        self._in_loop = True
+        self._in_header = False
+        idx = len(self._s.records) + 1
+        cur = StepRecord(index=idx, time=t)
+        if self._pending_courant is not None:
+            cur.courant_mean, cur.courant_max = self._pending_courant
+            self._pending_courant = None
+        if self._pending_dt is not None:
+            cur.delta_t = self._pending_dt
+            self._pending_dt = None
+        elif self._s.records:
+            cur.delta_t = float(f"{t - self._s.records[-1].time:.12g}")
+        if self._pending_nan:
+            cur.has_nan = True
+            self._pending_nan = False
+        self._cur = cur
+        self._ctx = None
+        self._s.last_phase = "step_start"
+        return rec
+
+    def _complete_step(self) -> StepRecord | None:
+        cur = self._cur
+        if cur is None:
+            return None
+        if cur.injectors:
+            cur.parcels_injected_total = sum(v[0] for v in cur.injectors.values())
+            cur.mass_injected_total = sum(v[1] for v in cur.injectors.values())
+        self._s.records.append(cur)
+        self._cur = None
+        self._ctx = None
+        return cur
+
+    # fatal errors ---------------------------------------------------------------------------
+    def _fatal_line(self, f: dict[str, Any], line: str, stripped: str) -> bool:
+        """Consume a line of an open fatal block; False if the line is not part of it."""
+        me = _EXITING.match(stripped)
+        if me:
+            self._s.exit_message = self._s.exit_message or me.group(1)
+            self._close_fatal(f["rank"])
+            return True
+        if f["stage"] == "msg":
+            ml = _FILELOC.match(line)
+            if ml:
+                f["file"] = ml.group(1)
+                a = ml.group(2) or ml.group(4)
+                b = ml.group(3) or ml.group(4)
+                f["line_start"], f["line_end"] = int(a), int(b)
+                return True
+            mfn = _FROMFN.match(line)
+            if mfn and line[:1].isspace():
+                f["function"] = mfn.group(1).strip()
+                f["stage"] = "fn"
+                return True
+            if len(f["lines"]) < _MAX_BLOCK:
+                f["lines"].append(line.rstrip())
+            return True
+        if f["stage"] == "fn":
+            mi = _INFILE.match(line)
+            if mi:
+                f["source"] = mi.group(1).strip().rstrip(".")
+                f["stage"] = "done"
+                return True
+            if not stripped:
+                return True
+            self._close_fatal(f["rank"])
+            return False
+        # done: swallow blank lines until FOAM exiting
+        if not stripped:
+            return True
+        self._close_fatal(f["rank"])
+        return False
+
+    def _close_all_fatal(self) -> None:
+        for r in sorted(self._fatals, key=lambda x: -1 if x is None else x):
+            self._close_fatal(r)
+
+    def _close_fatal(self, rank: int | None) -> None:
+        f = self._fatals.pop(rank, None)
+        if f is None:
+            return
+        lines = [ln.strip() for ln in f["lines"]]
+        # collapse runs of blank lines, strip leading/trailing blank lines
+        out: list[str] = []
+        for ln in lines:
+            if not ln and (not out or not out[-1]):
+                continue
+            out.append(ln)
+        while out and not out[-1]:
+            out.pop()
+        message = "\n".join(out)
+        # every rank prints the same error; parallel output interleaves and can garble the
+        # message lines of one copy, so copies are recognised by the OpenFOAM source location
+        key = f"{f.get('function')}|{f.get('source')}" if f.get("function") else message
+        kept = self._s.fatal
+        if key in self._fatal_seen:
+            # another rank's copy: prefer the master's (rank 0 prints the real file location,
+            # the others "IOstream ... at line 0"); ranks may reach the pipe in any order
+            if not (
+                key == self._fatal_key
+                and kept is not None
+                and kept.rank is not None
+                and f["rank"] is not None
+                and f["rank"] < kept.rank
+            ):
+                return
+        else:
+            self._fatal_seen.add(key)
+            self._s.fatal_count += 1
+            if kept is not None:  # keep the first distinct error
+                return
+        self._fatal_key = key
+        file, scope = _split_scope(f.get("file"))
+        self._s.fatal = FatalError(
+            io=f["io"],
+            message=message,
+            file=file,
+            scope=scope,
+            line_start=f.get("line_start"),
+            line_end=f.get("line_end"),
+            function=f.get("function"),
+            source=f.get("source"),
+            rank=f["rank"],
+        )
+
+    # warnings ---------------------------------------------------------------------------------
+    def _close_warning(self) -> None:
+        w = self._warn
+        if w is None:
+            return
+        self._warn = None
+        fn = None
+        msg_lines = []
+        for ln in w["lines"]:
+            if ln.startswith("From "):
+                fn = ln[5:].removeprefix("function ").strip()
+            elif ln.startswith("in file "):
+                continue
+            else:
+                msg_lines.append(ln)
+        msg = " ".join(msg_lines).strip() or (fn or "")
+        key = (msg, fn or "")
+        entry = self._warn_counts.get(key)
+        if entry is None:
+            if len(self._warn_counts) >= _MAX_WARNINGS:
+                return
+            entry = self._warn_counts[key] = (len(self._s.warnings), {})
+            self._s.warnings.append(FoamWarning(message=msg, count=0, function=fn))
+        idx, counts = entry
+        r = -1 if w["rank"] is None else w["rank"]
+        counts[r] = counts.get(r, 0) + 1
+        # global count = the largest count of any single rank (ranks print the same warning)
+        self._s.warnings[idx].count = max(counts.values())
+
+    # stack traces -----------------------------------------------------------------------------
+    def _stack_start(self, rank: int | None) -> None:
+        s = self._s
+        s.stack_trace = True
+        if self._stack_rank == "unset":
+            self._stack_rank = rank
+
+    def _stack_line(self, line: str, rank: int | None) -> bool:
+        m = _STACK.search(line)
+        if not m:
+            return False
+        s = self._s
+        body = m.group(2)
+        if "printStack" in line:
+            self._stack_start(rank)
+        for k, name in _SIGHANDLERS.items():
+            if k in line:
+                s.signal = s.signal or name
+                if name == "SIGFPE":
+                    s.floating_point_exception = True
+        if not s.stack_trace:
+            return False
+        if rank == self._stack_rank and len(s.stack_frames) < _MAX_FRAMES:
+            fn = body.split("(")[0].strip()
+            fn = re.sub(r"\s+(?:at|in)\s+\S+$", "", fn).strip() or "?"
+            s.stack_frames.append(fn)
+        return True
+
+
+def _split_scope(file: str | None) -> tuple[str | None, str | None]:
+    """'/case/constant/kinematicCloudProperties.subModels' -> (path, 'subModels')."""
+    if not file:
+        return file, None
+    if os.path.exists(file):
+        return file, None
+    head, _, base = file.rpartition("/")
+    parts = base.split(".")
+    for i in range(len(parts) - 1, 0, -1):
+        cand = (head + "/" if head else "") + ".".join(parts[:i])
+        if os.path.exists(cand):
+            return cand, ".".join(parts[i:])
+    # not on this machine: OpenFOAM case files rarely contain dots except field names ("U.air")
+    if len(parts) > 1 and head:
+        return (head + "/" + parts[0], ".".join(parts[1:]))
+    return file, None
+
+
+# --------------------------------------------------------------------------------------------
+# convenience
+
+
+def _iter_source(src: str | os.PathLike[str] | Iterable[str]) -> Iterable[str]:
+    if isinstance(src, os.PathLike) or (
+        isinstance(src, str) and "\n" not in src and len(src) < 4096 and os.path.isfile(src)
+    ):
+        with open(src, encoding="utf-8", errors="replace") as fh:
+            yield from fh
+    elif isinstance(src, str):
+        yield from src.splitlines()
+    else:
+        yield from src
+
+
+def parse_log(
+    source: str | os.PathLike[str] | Iterable[str],
+    stderr: str | os.PathLike[str] | Iterable[str] | None = None,
+) -> LogSummary:
+    """Parse a whole log: a path, the log text, or an iterable of lines.
+
+    ``stderr`` (optional) is parsed after ``source`` when the two streams were captured apart
+    (fatal errors and stack traces go to stderr).
+    """
+    p = LogParser()
+    for ln in _iter_source(source):
+        p.feed(ln)
+    if stderr is not None:
+        p._close_warning()
+        p._close_all_fatal()
+        for ln in _iter_source(stderr):
+            p.feed(ln)
+    return p.finish()
+
+
+_COLUMN_FIELDS = [
+    "index",
+    "time",
+    "delta_t",
+    "courant_mean",
+    "courant_max",
+    "n_parcels",
+    "mass_in_system",
+    "linear_momentum",
+    "kinetic_energy",
+    "rotational_kinetic_energy",
+    "particles_per_parcel",
+    "parcels_added",
+    "parcels_injected_total",
+    "mass_injected_total",
+    "alpha_min",
+    "alpha_max",
+    "min_dense_parcels",
+    "subcycles",
+    "continuity_sum_local",
+    "execution_time",
+    "clock_time",
+]
+
+
+def to_columns(records: Iterable[StepRecord]) -> dict[str, np.ndarray]:
+    """Column arrays (float64, NaN where not printed; ``has_nan``/``complete`` bool).
+
+    Fates become ``fate:<patch>:<escape|stick>:number`` / ``...:mass`` columns, plus
+    ``escaped_mass`` and ``escaped_number`` totals.
+    """
+    recs = list(records)
+    n = len(recs)
+    cols: dict[str, np.ndarray] = {}
+    for name in _COLUMN_FIELDS:
+        arr = np.full(n, np.nan)
+        for i, r in enumerate(recs):
+            v = getattr(r, name)
+            if v is not None:
+                arr[i] = v
+        cols[name] = arr
+    cols["has_nan"] = np.array([r.has_nan for r in recs], dtype=bool)
+    cols["complete"] = np.array([r.complete for r in recs], dtype=bool)
+    cols["escaped_mass"] = np.array([r.escaped_mass for r in recs], dtype=float)
+    cols["escaped_number"] = np.array([r.escaped_number for r in recs], dtype=float)
+    keys: list[tuple[str, str]] = []
+    for r in recs:
+        for p, fd in r.fates.items():
+            for k in fd:
+                if (p, k) not in keys:
+                    keys.append((p, k))
+    for p, k in keys:
+        num = np.full(n, np.nan)
+        mass = np.full(n, np.nan)
+        for i, r in enumerate(recs):
+            v = r.fates.get(p, {}).get(k)
+            if v is not None:
+                num[i], mass[i] = v
+        cols[f"fate:{p}:{k}:number"] = num
+        cols[f"fate:{p}:{k}:mass"] = mass
+    return cols
+
+
+def _json_safe(o: Any) -> Any:
+    if isinstance(o, float):
+        if math.isfinite(o):
+            return o
+        return "nan" if math.isnan(o) else ("inf" if o > 0 else "-inf")
+    if isinstance(o, dict):
+        return {k: _json_safe(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_json_safe(v) for v in o]
+    return o
+
+
+def write_series_json(path: str | os.PathLike[str], summary: LogSummary) -> Path:
+    """Store the summary and its step series as strict JSON (non-finite numbers as strings)."""
+    path = Path(path)
+    data = {"format": SERIES_FORMAT, **_json_safe(summary.to_dict())}
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, allow_nan=False, indent=1))
+    tmp.replace(path)
+    return path
+
+
+def read_series_json(path: str | os.PathLike[str]) -> LogSummary:
+    data = json.loads(Path(path).read_text())
+    fmt = data.pop("format", None)
+    if fmt != SERIES_FORMAT:
+        raise ValueError(f"{path}: not a {SERIES_FORMAT} file (format={fmt!r})")
+    return LogSummary.from_dict(data)
