@@ -93,9 +93,10 @@ def scene_quantities(scene: Scene) -> dict[str, Quantity]:
     tau_p = float(numbers.particle_response_time(d, p.density, f.viscosity))
     note("response_time", "tau_p", tau_p, "s", "Stokes: rho_p d^2 / (18 mu)")
     u_t = 0.0
-    if g > 0 and p.density > f.density:
-        u_t = float(drag_laws.terminal_velocity(drag_laws.SchillerNaumann(), d, p.density,
-                                                f.density, f.viscosity, g=g))  # fmt: skip
+    if g > 0 and p.density != f.density:  # rising (negative) for light particles
+        u_t = abs(float(drag_laws.terminal_velocity(drag_laws.SchillerNaumann(), d, p.density,
+                                                    f.density, f.viscosity, g=g)))  # fmt: skip
+
     note("terminal_velocity", "u_t", u_t, "m/s", "Schiller-Naumann force balance")
     u_flow = max([_norm(f.velocity)] + [_norm(pt.velocity) for pt in scene.domain.patches
                                         if pt.velocity is not None])  # fmt: skip
@@ -265,7 +266,8 @@ def advise(scene: Scene) -> Plan:
         solver, why = "DPMFoam", "two-way dilute: DPMFoam parcels, no particle-particle contact"
         kw = {"basis": "alpha_p", "basis_value": alpha, "threshold": "1e-6 .. 1e-3"}
     elif track.verdict == "MPPIC":
-        solver, packing = "MPPICFoam", "implicit"
+        through_flow = any(p.kind == "inlet" for p in scene.domain.patches)
+        solver, packing = "MPPICFoam", "explicit" if through_flow else "implicit"
         why = "dense: MPPIC parcels with a particle-stress (packing) model"
         kw = {"basis": "alpha_p", "basis_value": alpha, "threshold": f">= {DENSE_MIN}",
               "source": track.source}  # fmt: skip
@@ -310,8 +312,10 @@ def advise(scene: Scene) -> Plan:
         packing,
         m.packing,
         {
-            "implicit": "implicit packing: stable for dense, settling beds (Snider 2001 column)",
-            "explicit": "explicit packing: particle stress for moderately dense flow",
+            "implicit": "closed vessel: implicit packing, stable for dense settling beds "
+            "(OpenFOAM MPPICFoam column tutorial)",
+            "explicit": "through-flow or moderately dense: explicit packing with gravity as a "
+            "force (OpenFOAM MPPICFoam Goldschmidt fluidized-bed tutorial)",
             "none": "no packing model (not MPPIC)",
         }[packing],
         basis="alpha_p",
@@ -372,7 +376,8 @@ def _choose_forces(scene: Scene, plan: Plan) -> None:
         lift = 0.171 * math.sqrt(plan.q("shear_reynolds"))
         plan.note(Quantity("lift_to_drag", "F_L/F_D", lift, "-",
                            "Saffman: 0.171 sqrt(Re_G)"))  # fmt: skip
-        if lift > LIFT_RATIO and plan["solver"] != ICO:
+        dense = plan.q("volume_fraction") >= DENSE_MIN
+        if lift > LIFT_RATIO and not dense:
             forces.append("SaffmanMeiLiftForce")
             plan.decide(Decision("forces", forces, plan.decisions["forces"].reason
                                  + f"; shear lift {lift:.2g} of drag: Saffman-Mei lift",
@@ -380,8 +385,13 @@ def _choose_forces(scene: Scene, plan: Plan) -> None:
                                  threshold=f"> {LIFT_RATIO}", source=SRC_SAFFMAN,
                                  advised=list(forces)))  # fmt: skip
         else:
-            plan.warnings.append(Warning_("lift", f"shear lift is {lift:.2g} of drag: dropped "
-                                          f"(threshold {LIFT_RATIO})"))  # fmt: skip
+            why = (f"shear lift estimate {lift:.2g} of drag dropped: drag and particle stress "
+                   "dominate dense flow" if dense else
+                   f"shear lift {lift:.2g} of drag <= {LIFT_RATIO}: dropped")  # fmt: skip
+            old = plan.decisions["forces"]
+            plan.decide(Decision("forces", forces, old.reason + "; " + why, basis=old.basis,
+                                 basis_value=old.basis_value, threshold=old.threshold,
+                                 source=old.source, advised=old.advised))  # fmt: skip
 
 
 def _choose_dispersion(scene: Scene, plan: Plan, turbulent: bool) -> None:
