@@ -126,7 +126,30 @@ def _key_numbers(m: dict[str, Any]) -> list[tuple[str, str]]:
         rows.append(("particle mass initial / final [kg]",
                      f"{m.get('mass_initial', 0):.6g} / {m.get('mass_final', 0):.6g}"))  # fmt: skip
         rows.append(("relative mass change", f"{m.get('mass_change_relative', 0):.2e}"))
+    size = m.get("size")
+    if size:
+        rows.append(
+            (
+                "d10 / d50 / d90 by number [m]",
+                f"{size['d10']:.4g} / {size['d50']:.4g} / {size['d90']:.4g}",
+            )
+        )
+        rows.append(
+            (
+                "d10 / d50 / d90 by mass [m]",
+                f"{size['mass_d10']:.4g} / {size['mass_d50']:.4g} / {size['mass_d90']:.4g}",
+            )
+        )
+        rows.append(("Sauter mean diameter d32 [m]", f"{size['sauter']:.4g}"))
     for key, label in (
+        ("segregation_index", "segregation index (h_small - h_large)/h [-]"),
+        ("residence_time_mean", "mean parcel age (residence time) [s]"),
+        ("residence_time_max", "max parcel age [s]"),
+        ("slip_velocity", "mean slip |U_c - U_p| [m/s]"),
+        ("rms_velocity", "RMS particle velocity fluctuation [m/s]"),
+        ("centroid", "cloud centroid [m]"),
+        ("spread", "cloud spread (std per axis) [m]"),
+        ("bed_expansion", "bed height / initial cloud height [-]"),
         ("bed_height", "bed height [m]"),
         ("bed_height_expected", "expected bed height V_p/(A alpha_packed) [m]"),
         ("bed_height_error_relative", "bed height error [-]"),
@@ -138,6 +161,46 @@ def _key_numbers(m: dict[str, Any]) -> list[tuple[str, str]]:
         if key in m and m[key] is not None:
             rows.append((label, _fmt(m[key])))
     return rows
+
+
+def _fate_rows(m: dict[str, Any]) -> list[tuple[str, str, str, str]]:
+    fates = m.get("fates") or {}
+    injected = fates.get("_injected_mass")
+    rows = []
+    for patch, kinds in fates.items():
+        if patch.startswith("_"):
+            continue
+        for kind, (n, mass) in kinds.items():
+            share = f"{mass / injected:.3%}" if injected else ""
+            rows.append((patch, kind, f"{n:.0f}", f"{mass:.4g} {share}"))
+    return rows
+
+
+def _pictures(results: Any, m: dict[str, Any], times: list[float] | None,
+              use_pyvista: bool) -> list[dict[str, str]]:  # fmt: skip
+    from lptfoam.report.cloud3d import render_cloud
+
+    snaps = [s for s in results.snapshots if s.cloud and s.n_parcels > 0]
+    if not snaps or results.mesh is None:
+        return []
+    if times:
+        chosen = [min(snaps, key=lambda s, t=t: abs(s.time - t)) for t in times]
+    else:
+        chosen = [snaps[0], snaps[len(snaps) // 2], snaps[-1]]
+    chosen = list({id(s): s for s in chosen}.values())
+    pts = results.mesh.points
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    out = []
+    for snap in chosen:
+        pic = render_cloud(snap.cloud["positions"], snap.cloud["U"], lo, hi,
+                           use_pyvista=use_pyvista)  # fmt: skip
+        out.append({"alt": f"cloud at t = {snap.time:.4g} s", "data": pic.png_base64,
+                    "caption": f"t = {snap.time:.4g} s, {snap.n_parcels} parcels "
+                               f"({pic.renderer})"})  # fmt: skip
+    m["pictures"] = [
+        {"time": s.time, "caption": p["caption"]} for s, p in zip(chosen, out, strict=True)
+    ]
+    return out
 
 
 def _plan_rows(plan: dict[str, Any] | None) -> dict[str, Any] | None:
@@ -161,13 +224,24 @@ def _scene_toml(scene: dict[str, Any] | None) -> str:
     return json.dumps(scene, indent=2) if scene else ""
 
 
-def write_report(case: str | Path, out_dir: str | Path | None = None) -> Path:
-    """Read ``case``; write ``metrics.json`` and ``report.html`` into ``out_dir`` (or ``case``)."""
+def write_report(
+    case: str | Path,
+    out_dir: str | Path | None = None,
+    *,
+    times: list[float] | None = None,
+    pyvista: bool = True,
+) -> Path:
+    """Read ``case``; write ``metrics.json`` and ``report.html`` into ``out_dir`` (or ``case``).
+
+    ``times``: when to draw the 3-D cloud pictures (default: first, middle and last written
+    cloud); ``pyvista=False`` draws them with matplotlib only.
+    """
     case = Path(case).resolve()
     out = Path(out_dir).resolve() if out_dir else case
     out.mkdir(parents=True, exist_ok=True)
     results = load_results(case)
     m = compute_metrics(results)
+    pictures = _pictures(results, m, times, pyvista)
     write_metrics(m, out / "metrics.json")
     run = m.get("run")
     if run:
@@ -191,6 +265,8 @@ def write_report(case: str | Path, out_dir: str | Path | None = None) -> Path:
         figures_profile=_profile_figures(m),
         profile_time=_fmt(m.get("profile", {}).get("time", "")),
         plan=_plan_rows(m.get("plan")),
+        fates=_fate_rows(m),
+        pictures=pictures,
         scene_toml=_scene_toml(m.get("scene")),
     )
     path = out / "report.html"

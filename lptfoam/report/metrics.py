@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -14,6 +15,10 @@ from lptfoam.results.stats import (
     bed_height,
     cloud_stats,
     eulerian_profile,
+    residence_time,
+    segregation_index,
+    size_stats,
+    slip_velocity,
     up_direction,
     volume_fraction_profile,
 )
@@ -118,6 +123,28 @@ def compute_metrics(results: Results) -> dict[str, Any]:
         utrans = last.eulerian.get(f"{results.cloud_name}:UTrans")
         if utrans is not None and np.ndim(utrans) == 2:
             out["momentum_exchange_total"] = np.asarray(utrans).sum(axis=0).tolist()
+    if last is not None:
+        sz = size_stats(last.cloud)
+        if sz is not None:
+            out["size"] = asdict(sz)
+        seg = segregation_index(last.cloud, up)
+        if seg is not None:
+            out["segregation_index"] = seg
+        res = residence_time(last.cloud)
+        if res is not None:
+            out["residence_time_mean"], out["residence_time_max"] = res
+        u_name = f"U.{results.phase}" if results.phase else "U"
+        slip = slip_velocity(last.cloud, last.eulerian.get(u_name))
+        if slip is not None:
+            out["slip_velocity"] = slip
+        st = cloud_stats(last.cloud, up)
+        out["centroid"] = list(st.centroid)
+        out["spread"] = list(st.spread)
+        out["rms_velocity"] = st.rms_velocity
+        first_bed = next((s for s in results.snapshots if s.cloud), None)
+        if "bed_height" in out and first_bed is not None and results.mesh is not None:
+            h = first_bed.cloud["positions"] @ up
+            out["bed_expansion"] = out["bed_height"] / max(float(np.ptp(h)), 1e-300)
     if plan is not None:
         out["plan"] = plan
     if scene is not None:
@@ -128,6 +155,21 @@ def compute_metrics(results: Results) -> dict[str, Any]:
     series_path = case / "lptfoam-series.json"
     if series_path.exists():
         out["log_series"] = log_columns(series_path)
+        out["fates"] = log_fates(series_path)
+    return out
+
+
+def log_fates(series_path: Path) -> dict[str, Any]:
+    """Parcel fates per patch at the last logged step: {patch: {fate: [number, mass]}}."""
+    from lptfoam.run.logparse import read_series_json
+
+    recs = read_series_json(series_path).records
+    if not recs:
+        return {}
+    last = recs[-1]
+    out: dict[str, Any] = {p: {k: list(v) for k, v in d.items()} for p, d in last.fates.items()}
+    if last.mass_injected_total is not None:
+        out["_injected_mass"] = last.mass_injected_total
     return out
 
 

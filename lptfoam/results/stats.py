@@ -120,3 +120,89 @@ def eulerian_profile(
     centres = 0.5 * (edges[1:] + edges[:-1])
     keep = den > 0
     return centres[keep], num[keep] / den[keep]
+
+
+def weighted_quantile(values: np.ndarray, weights: np.ndarray, q: float) -> float:
+    """Quantile ``q`` in [0, 1] of ``values`` under ``weights`` (midpoint CDF interpolation)."""
+    order = np.argsort(values)
+    v, w = values[order], weights[order]
+    cdf = np.cumsum(w) - 0.5 * w
+    cdf /= w.sum()
+    return float(np.interp(q, cdf, v))
+
+
+@dataclass(frozen=True)
+class SizeStats:
+    """Particle size distribution of a snapshot (weights: particles, or particle mass)."""
+
+    d10: float
+    d50: float
+    d90: float
+    mass_d10: float
+    mass_d50: float
+    mass_d90: float
+    sauter: float  #: d32 = sum n d^3 / sum n d^2
+    mean: float  #: number mean d10 (arithmetic)
+
+
+def size_stats(cloud: dict[str, np.ndarray]) -> SizeStats | None:
+    """Number- and mass-weighted d10/d50/d90 and the Sauter mean diameter."""
+    d = cloud.get("d")
+    if d is None or len(d) == 0:
+        return None
+    n = cloud["nParticle"]
+    m = n * d**3
+    return SizeStats(
+        d10=weighted_quantile(d, n, 0.1),
+        d50=weighted_quantile(d, n, 0.5),
+        d90=weighted_quantile(d, n, 0.9),
+        mass_d10=weighted_quantile(d, m, 0.1),
+        mass_d50=weighted_quantile(d, m, 0.5),
+        mass_d90=weighted_quantile(d, m, 0.9),
+        sauter=float((n * d**3).sum() / (n * d**2).sum()),
+        mean=float((n * d).sum() / n.sum()),
+    )
+
+
+def segregation_index(cloud: dict[str, np.ndarray], up: np.ndarray) -> float | None:
+    """(h_small - h_large) / h_mean, sizes split at the number median (0 = mixed).
+
+    Positive when the small particles sit higher than the large ones (the usual outcome in a
+    fluidized bed). ``None`` for a monodisperse cloud.
+    """
+    d = cloud.get("d")
+    pos = cloud.get("positions")
+    if d is None or pos is None or len(d) < 2 or np.ptp(d) <= 1e-12 * d.max():
+        return None
+    m = particle_masses(cloud)
+    split = weighted_quantile(d, cloud["nParticle"], 0.5)
+    small, large = d < split, d >= split
+    if not small.any():
+        small, large = d <= split, d > split
+    if not small.any() or not large.any():
+        return None
+    h = pos @ up
+    h0 = h.min()
+    hs = np.average(h[small] - h0, weights=m[small])
+    hl = np.average(h[large] - h0, weights=m[large])
+    hm = np.average(h - h0, weights=m)
+    return float((hs - hl) / hm) if hm > 0 else None
+
+
+def slip_velocity(cloud: dict[str, np.ndarray], carrier_u: np.ndarray) -> float | None:
+    """Mass-weighted mean |U_carrier(cell) - U_parcel| [m/s] (cell values, no interpolation)."""
+    cell = cloud.get("cell")
+    if cell is None or carrier_u is None or np.ndim(carrier_u) != 2 or len(cell) == 0:
+        return None
+    if cell.max() >= len(carrier_u):
+        return None
+    slip = np.linalg.norm(carrier_u[cell] - cloud["U"], axis=1)
+    return float(np.average(slip, weights=particle_masses(cloud)))
+
+
+def residence_time(cloud: dict[str, np.ndarray]) -> tuple[float, float] | None:
+    """Mass-weighted mean and maximum parcel age [s]."""
+    age = cloud.get("age")
+    if age is None or len(age) == 0:
+        return None
+    return float(np.average(age, weights=particle_masses(cloud))), float(age.max())
