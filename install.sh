@@ -4,8 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-extras=""
-[ "${1:-}" = "--test" ] && extras="[test]"
+extras="[viz]"                       # pyvista: 3-D cloud pictures in the report
+[ "${1:-}" = "--test" ] && extras="[test,viz]"
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

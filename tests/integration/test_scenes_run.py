@@ -42,7 +42,7 @@ def test_scene_runs_in_openfoam(name, tmp_path, of_env):
     log = Path(result.steps[-1].log).read_text()
     assert f"Selecting particle force {plan['drag']}" in log or plan["drag"] in log
     assert result.summary.records[-1].n_parcels > 0
-    report = write_report(case.path)
+    report = write_report(case.path, pyvista=False)
     assert report.exists() and "data:image/png;base64," in report.read_text()
 
 
