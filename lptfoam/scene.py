@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 import tomllib
 import types
 import typing
@@ -24,6 +25,43 @@ from pydantic import (
     field_validator,
     model_validator,
 )
+
+from lptfoam.models import registry as _catalogue
+from lptfoam.models.collision import WallModelName
+from lptfoam.models.distributions import (
+    BinnedSize,
+    ExponentialSize,
+    FixedSize,
+    GeneralSize,
+    MassRosinRammlerSize,
+    MultiNormalSize,
+    NormalSize,
+    RosinRammlerSize,
+    UniformSize,
+)
+from lptfoam.models.forces import Force
+from lptfoam.models.functions import CloudFunction
+from lptfoam.models.injection import (
+    Box,
+    CellZoneInjection,
+    ConeInjection,
+    ConeNozzleInjection,
+    Cylinder,
+    FillInjection,
+    Injection,
+    PatchFlowRateInjection,
+    PatchInjection,
+)
+from lptfoam.models.mppic import CorrectionLimiting, ParticleStress, TimeScale
+
+__all__ = [  # the schema, including the catalogue classes it is built from
+    "BinnedSize", "Box", "CellZoneInjection", "ConeInjection", "ConeNozzleInjection", "Cylinder",
+    "Domain", "ExponentialSize", "FillInjection", "FixedSize", "Fluid", "GeneralSize",
+    "Injection", "MassRosinRammlerSize", "ModelOverrides", "MultiNormalSize", "NormalSize",
+    "Particles", "Patch", "PatchFlowRateInjection", "PatchInjection", "RosinRammlerSize",
+    "RunControl", "Scene", "SceneError", "SizeDistribution", "SymmetricGrading", "UniformSize",
+    "load_scene", "parse_scene",
+]  # fmt: skip
 
 FACES = ("xmin", "xmax", "ymin", "ymax", "zmin", "zmax")
 WORD_PATTERN = r"^[A-Za-z][A-Za-z0-9_]*$"
@@ -82,6 +120,12 @@ class Patch(_Strict):
     )
     e: Fraction01 = Field(1.0, description="normal restitution coefficient for rebound [-]")
     mu: NonNegative = Field(0.0, description="tangential friction coefficient for rebound [-]")
+    youngs_modulus: Positive | None = Field(
+        None, description="walls: Young's modulus for wall collisions [Pa] (default: particles')"
+    )
+    poissons_ratio: Annotated[float, Field(ge=0, lt=0.5)] | None = Field(
+        None, description="walls: Poisson's ratio for wall collisions [-] (default: particles')"
+    )
 
     @model_validator(mode="after")
     def _check_kind(self) -> Patch:
@@ -102,6 +146,35 @@ class Patch(_Strict):
         return "escape" if self.kind in ("inlet", "outlet") else "rebound"
 
 
+class SymmetricGrading(_Strict):
+    """Cells refined towards both ends of an axis (a channel's two walls)."""
+
+    symmetric: Annotated[float, Field(gt=0, le=1000)] = Field(
+        description="size of the centre cell / size of the end cells [-]"
+    )
+
+
+Grading = Annotated[float, Field(gt=0, le=1000)] | SymmetricGrading
+
+
+def _axis_cell_sizes(length: float, n: int, g: float | SymmetricGrading) -> list[float]:
+    """Cell sizes along one axis as blockMesh makes them (simpleGrading / two-part grading)."""
+
+    def geometric(L: float, m: int, ratio: float) -> list[float]:
+        if m <= 1:
+            return [L] * max(m, 1)
+        q = ratio ** (1.0 / (m - 1))
+        w = [q**i for i in range(m)]
+        return [L * x / sum(w) for x in w]
+
+    if isinstance(g, SymmetricGrading):
+        first = max(1, round(n / 2))
+        return geometric(length / 2, first, g.symmetric) + geometric(
+            length / 2, n - first, 1.0 / g.symmetric
+        )
+    return geometric(length, n, g)
+
+
 class Domain(_Strict):
     """An axis-aligned box meshed by blockMesh."""
 
@@ -113,6 +186,11 @@ class Domain(_Strict):
         Annotated[int, Field(ge=1, le=2000)],
     ] = Field(description="cells along x, y, z")
     patches: list[Patch] = Field(min_length=1, description="see [[domain.patches]]")
+    grading: tuple[Grading, Grading, Grading] = Field(
+        (1.0, 1.0, 1.0),
+        description="per axis: last/first cell size (blockMesh simpleGrading), or "
+        "`{ symmetric = r }` for cells refined towards both ends (centre/end size r)",
+    )
 
     @field_validator("origin")
     @classmethod
@@ -172,6 +250,32 @@ class Domain(_Strict):
     def is_2d(self) -> bool:
         return any(p.kind == "empty" for p in self.patches)
 
+    @property
+    def upper(self) -> Vec3:
+        o, sz = self.origin, self.size
+        return (o[0] + sz[0], o[1] + sz[1], o[2] + sz[2])
+
+    @property
+    def graded(self) -> bool:
+        return any(not (isinstance(g, float | int) and g == 1) for g in self.grading)
+
+    def cell_sizes(self, axis: int) -> list[float]:
+        """Cell sizes along ``axis`` (0, 1, 2) [m]."""
+        return _axis_cell_sizes(self.size[axis], self.cells[axis], self.grading[axis])
+
+    @property
+    def min_cell_size(self) -> float:
+        """The smallest cell edge, grading included [m]."""
+        return min(min(self.cell_sizes(i)) for i in range(3))
+
+    def contains(self, lo: Vec3, hi: Vec3, tol: float = 1e-12) -> int | None:
+        """None if the box [lo, hi] lies inside the domain, else the first offending axis."""
+        top = self.upper
+        for k in range(3):
+            if lo[k] < self.origin[k] - tol or hi[k] > top[k] + tol:
+                return k
+        return None
+
 
 class Fluid(_Strict):
     """The carrier fluid (incompressible, Newtonian)."""
@@ -191,6 +295,14 @@ class Fluid(_Strict):
         None,
         description="RAS only: turbulence length scale [m] (default 7 % of the smallest box edge)",
     )
+    precursor: bool = Field(
+        False,
+        description="icoUncoupledKinematicParcelFoam: first run simpleFoam to steady state on "
+        "the same mesh; its final U and phi become the frozen carrier",
+    )
+    precursor_iterations: Annotated[int, Field(ge=1, le=100000)] = Field(
+        2000, description="most SIMPLE iterations of the precursor [-]"
+    )
 
     @field_validator("velocity", "gravity")
     @classmethod
@@ -202,36 +314,18 @@ class Fluid(_Strict):
         return self.viscosity / self.density
 
 
-class FixedSize(_Strict):
-    type: Literal["fixedValue"] = "fixedValue"
-    value: Positive = Field(description="diameter [m]")
-
-
-class NormalSize(_Strict):
-    type: Literal["normal"]
-    mean: Positive = Field(description="mean diameter [m]")
-    std: Positive = Field(description="standard deviation [m]")
-    min: Positive = Field(description="smallest diameter [m]")
-    max: Positive = Field(description="largest diameter [m]")
-
-
-class UniformSize(_Strict):
-    type: Literal["uniform"]
-    min: Positive = Field(description="smallest diameter [m]")
-    max: Positive = Field(description="largest diameter [m]")
-
-
-class RosinRammlerSize(_Strict):
-    type: Literal["RosinRammler", "massRosinRammler"]
-    d: Positive = Field(description="characteristic diameter [m]")
-    n: Positive = Field(description="spread parameter [-]")
-    min: Positive = Field(description="smallest diameter [m]")
-    max: Positive = Field(description="largest diameter [m]")
-
-
-SizeDistribution = Annotated[
-    FixedSize | NormalSize | UniformSize | RosinRammlerSize, Field(discriminator="type")
-]
+SizeDistributionType = (
+    FixedSize
+    | NormalSize
+    | UniformSize
+    | RosinRammlerSize
+    | MassRosinRammlerSize
+    | ExponentialSize
+    | GeneralSize
+    | BinnedSize
+    | MultiNormalSize
+)
+SizeDistribution = Annotated[SizeDistributionType, Field(discriminator="type")]
 
 
 class Particles(_Strict):
@@ -258,7 +352,7 @@ class Particles(_Strict):
         return self
 
     @property
-    def distribution(self) -> FixedSize | NormalSize | UniformSize | RosinRammlerSize:
+    def distribution(self) -> SizeDistributionType:
         if self.size_distribution is not None:
             return self.size_distribution
         assert self.diameter is not None
@@ -267,65 +361,15 @@ class Particles(_Strict):
     @property
     def mean_diameter(self) -> float:
         """A representative (Sauter-like) diameter for dimensionless numbers [m]."""
-        sd = self.distribution
-        if isinstance(sd, FixedSize):
-            return sd.value
-        if isinstance(sd, NormalSize):
-            return sd.mean
-        if isinstance(sd, UniformSize):
-            return 0.5 * (sd.min + sd.max)
-        return min(max(sd.d, sd.min), sd.max)
+        return self.distribution.mean_diameter()
 
     @property
     def min_diameter(self) -> float:
-        sd = self.distribution
-        return sd.value if isinstance(sd, FixedSize) else sd.min
-
-
-class Box(_Strict):
-    min: Vec3 = Field(description="minimum corner [m]")
-    max: Vec3 = Field(description="maximum corner [m]")
-
-    @model_validator(mode="after")
-    def _ordered(self) -> Box:
-        _finite_vec(self.min)
-        _finite_vec(self.max)
-        if not all(a < b for a, b in zip(self.min, self.max, strict=True)):
-            raise ValueError("every 'min' component must be below 'max'")
-        return self
+        return self.distribution.lower()
 
     @property
-    def volume(self) -> float:
-        return math.prod(b - a for a, b in zip(self.min, self.max, strict=True))
-
-
-class FillInjection(_Strict):
-    """Parcels placed at t = 0 in a box region at a target particle volume fraction."""
-
-    kind: Literal["fill"]
-    region: Box = Field(description="box to fill, `{ min = [...], max = [...] }` [m]")
-    volume_fraction: Annotated[float, Field(gt=0, le=0.64)] = Field(
-        description="particle volume fraction in the region [-] (random close packing 0.64 max)"
-    )
-    arrangement: Literal["random", "lattice"] = Field(
-        "random", description="uniform random positions, or a regular lattice"
-    )
-    seed: Annotated[int, Field(ge=0)] = Field(1, description="random seed (reproducible fills)")
-    velocity: Vec3 = Field((0.0, 0.0, 0.0), description="initial parcel velocity [m/s]")
-
-
-class PatchInjection(_Strict):
-    """Parcels injected through a patch at a particle mass flow rate."""
-
-    kind: Literal["patch"]
-    patch: Word = Field(description="name of the patch to inject through")
-    mass_flow_rate: Positive = Field(description="particle mass flow rate [kg/s]")
-    velocity: Vec3 = Field(description="parcel injection velocity [m/s]")
-    start: NonNegative = Field(0.0, description="start of injection [s]")
-    duration: Positive | None = Field(None, description="[s] (default: until end_time)")
-
-
-Injection = Annotated[FillInjection | PatchInjection, Field(discriminator="kind")]
+    def max_diameter(self) -> float:
+        return self.distribution.upper()
 
 
 class RunControl(_Strict):
@@ -353,6 +397,12 @@ class RunControl(_Strict):
     @property
     def write_every(self) -> float:
         return self.write_interval if self.write_interval is not None else self.end_time / 10
+
+
+InterpolationScheme = Literal[
+    "cell", "cellPatchConstrained", "cellPoint", "cellPointFace", "cellPointWallModified",
+    "pointMVC",
+]  # fmt: skip
 
 
 class ModelOverrides(_Strict):
@@ -385,6 +435,60 @@ class ModelOverrides(_Strict):
         None, description="packed-bed particle volume fraction [-]"
     )
     time_step: Positive | None = Field(None, description="solver time step [s]")
+    forces: list[Force] | None = Field(
+        None,
+        description="forces besides drag, by name or `{ type = ..., <parameters> }`: gravity, "
+        "pressureGradient, virtualMass (cvm), SaffmanMeiLiftForce, TomiyamaLift (sigma)",
+    )
+    patch_interaction: (
+        Literal["localInteraction", "standardWallInteraction", "rebound", "none"] | None
+    ) = Field(None, description="patch interaction model (default localInteraction)")
+    parcel_basis: Literal["fixed", "mass", "number"] | None = Field(
+        None, description="parcelBasisType of every injection (default fixed)"
+    )
+    particle_stress: ParticleStress | None = Field(
+        None,
+        description="MPPIC particle stress: HarrisCrighton (p_solid, beta, eps), Lun (e, eps; "
+        "explicit packing only), exponential (pre_exp, exp_max, g0) (default HarrisCrighton)",
+    )
+    correction_limiting: CorrectionLimiting | None = Field(
+        None, description="explicit packing limiter: absolute (default), relative (e), none"
+    )
+    damping: Literal["none", "relaxation"] | None = Field(
+        None, description="MPPIC damping model (default none)"
+    )
+    isotropy: Literal["none", "stochastic"] | None = Field(
+        None, description="MPPIC isotropy model (advisor decides)"
+    )
+    time_scale: TimeScale | None = Field(
+        None,
+        description="time scale of damping/isotropy: isotropic (default), equilibrium, "
+        "nonEquilibrium; optional e",
+    )
+    averaging: Literal["basic", "dual", "moment"] | None = Field(
+        None, description="MPPIC averaging method (default dual)"
+    )
+    interpolation: InterpolationScheme | None = Field(
+        None, description="interpolation of the carrier velocity (default cellPoint)"
+    )
+    source_terms: Literal["semiImplicit", "explicit"] | None = Field(
+        None, description="momentum source scheme (default semiImplicit)"
+    )
+    contact: Literal["hertz", "linear"] | None = Field(
+        None, description="pairCollision spring: hertz (b = 1.5, default) or linear (b = 1)"
+    )
+    wall_model: WallModelName | None = Field(
+        None, description="pairCollision wall law (default wallSpringSliderDashpot)"
+    )
+    collision_resolution_steps: Annotated[int, Field(ge=4, le=1000)] | None = Field(
+        None, description="time steps resolving one contact [-]"
+    )
+    max_interaction_distance: Positive | None = Field(
+        None, description="pairCollision interaction distance [m] (default 2 d_max)"
+    )
+    cloud_functions: list[CloudFunction] | None = Field(
+        None, description="cloud functions, by name or `{ type = ..., <parameters> }`"
+    )
 
 
 class Scene(_Strict):
@@ -405,41 +509,306 @@ class Scene(_Strict):
 
     @model_validator(mode="after")
     def _cross_checks(self) -> Scene:
-        names = {p.name for p in self.domain.patches}
-        for i, inj in enumerate(self.injection):
-            if isinstance(inj, PatchInjection):
-                if inj.patch not in names:
-                    raise ValueError(
-                        f"injection[{i}].patch: no patch named {inj.patch!r} "
-                        f"(patches: {', '.join(sorted(names))})"
-                    )
-                if self.domain.patch(inj.patch).kind == "empty":
-                    raise ValueError(f"injection[{i}].patch: cannot inject through empty patch")
-            if isinstance(inj, FillInjection):
-                lo = self.domain.origin
-                hi = tuple(o + s for o, s in zip(lo, self.domain.size, strict=True))
-                for k in range(3):
-                    if inj.region.min[k] < lo[k] - 1e-12 or inj.region.max[k] > hi[k] + 1e-12:
-                        raise ValueError(
-                            f"injection[{i}].region must lie inside the domain "
-                            f"[{lo}, {hi}] (axis {'xyz'[k]})"
-                        )
-        if self.fluid.turbulence == "laminar" and self.model.dispersion not in (None, "none"):
-            raise ValueError(
-                f"model.dispersion = {self.model.dispersion!r} with a laminar carrier: OpenFOAM "
-                "accepts it silently and does nothing (no k, epsilon); set fluid.turbulence to a "
-                f"RAS model ({', '.join(RAS_MODELS)}) or remove model.dispersion"
-            )
-        if (
-            self.model.solver == "icoUncoupledKinematicParcelFoam"
-            and self.fluid.turbulence != "laminar"
-        ):
-            raise ValueError("icoUncoupledKinematicParcelFoam carries a frozen laminar flow only")
+        _check_injections(self)
+        _normalise_injections(self)
+        _check_models(self)
         return self
+
+    def injection_particle_volume(self, i: int) -> float:
+        """Particle volume that injection ``i`` brings in over the run [m3]."""
+        inj = self.injection[i]
+        if isinstance(inj, FillInjection | CellZoneInjection):
+            assert inj.volume_fraction is not None
+            region = inj.region if inj.region is not None else None
+            vol = region.volume if region is not None else self.domain.volume
+            return inj.volume_fraction * vol
+        duration = inj.duration or max(self.run.end_time - inj.start, 0.0)
+        if isinstance(inj, PatchFlowRateInjection):
+            return inj.volume_fraction * inflow_rate(self, inj.patch) * duration
+        assert inj.mass_flow_rate is not None
+        return inj.mass_flow_rate * duration / self.particles.density
+
+    def injection_volume_fraction(self, i: int) -> float:
+        """Largest local particle volume fraction injection ``i`` produces [-].
+
+        Fills and zones: their volume fraction. Streams: particle volume flow / (speed x area),
+        the area being the patch (patch), the nozzle annulus (cone_nozzle disc) or one cell
+        face (point sources).
+        """
+        inj = self.injection[i]
+        if isinstance(inj, FillInjection | CellZoneInjection | PatchFlowRateInjection):
+            assert inj.volume_fraction is not None
+            return inj.volume_fraction
+        assert inj.mass_flow_rate is not None
+        q = inj.mass_flow_rate / self.particles.density
+        speed = max(math.hypot(*inj.velocity), 1e-9)
+        if isinstance(inj, PatchInjection):
+            patch = self.domain.patch(inj.patch)
+            area = sum(self.domain.face_area(f) for f in patch.faces)
+        elif isinstance(inj, ConeNozzleInjection) and inj.method == "disc":
+            area = math.pi / 4 * (inj.outer_diameter**2 - inj.inner_diameter**2)
+        else:
+            area = self.domain.min_cell_size**2
+        return q / (speed * area)
 
     @property
     def gravity_magnitude(self) -> float:
         return math.sqrt(sum(c * c for c in self.fluid.gravity))
+
+
+# --------------------------------------------------------------------------- cross checks
+
+
+def _particle_volume(scene: Scene) -> float:
+    return math.pi * scene.particles.mean_diameter**3 / 6.0
+
+
+def inflow_rate(scene: Scene, patch: str) -> float:
+    """Carrier volume flow into the domain through an inlet patch [m3/s]."""
+    p = scene.domain.patch(patch)
+    if p.velocity is None:
+        return 0.0
+    total = 0.0
+    for f in p.faces:
+        i = "xyz".index(f[0])
+        inward = 1.0 if f.endswith("min") else -1.0
+        total += max(0.0, inward * p.velocity[i]) * scene.domain.face_area(f)
+    return total
+
+
+def _check_injections(scene: Scene) -> None:
+    dom = scene.domain
+    names = {p.name for p in dom.patches}
+    zones: set[str] = set()
+    for i, inj in enumerate(scene.injection):
+        where = f"injection[{i}]"
+        if isinstance(inj, PatchInjection | PatchFlowRateInjection):
+            if inj.patch not in names:
+                raise ValueError(
+                    f"{where}.patch: no patch named {inj.patch!r} "
+                    f"(patches: {', '.join(sorted(names))})"
+                )
+            kind = dom.patch(inj.patch).kind
+            if kind == "empty":
+                raise ValueError(f"{where}.patch: cannot inject through empty patch")
+            if isinstance(inj, PatchFlowRateInjection) and (
+                kind != "inlet" or inflow_rate(scene, inj.patch) <= 0
+            ):
+                raise ValueError(
+                    f"{where}.patch: patch_flow_rate injects with the carrier's inflow, so "
+                    f"{inj.patch!r} must be an inlet whose velocity points into the domain"
+                )
+        if isinstance(inj, FillInjection | CellZoneInjection) and inj.region is not None:
+            lo, hi = inj.region.bounds
+            axis = dom.contains(lo, hi)
+            if axis is not None:
+                raise ValueError(
+                    f"{where}.region: must lie inside the domain "
+                    f"[{dom.origin}, {dom.upper}] (axis {'xyz'[axis]})"
+                )
+        if isinstance(inj, CellZoneInjection):
+            if inj.region is None:
+                raise ValueError(
+                    f"{where}.region: a box domain has no cell zones of its own; give the box "
+                    "whose cells form the zone"
+                )
+            if inj.zone in zones:
+                raise ValueError(f"{where}.zone: zone {inj.zone!r} defined twice")
+            zones.add(inj.zone)
+        if isinstance(inj, ConeInjection | ConeNozzleInjection):
+            points = inj.points if isinstance(inj, ConeInjection) else [inj.position]
+            for p in points:
+                if dom.contains(p, p, tol=-1e-12) is not None:
+                    raise ValueError(f"{where}: injector position {p} lies outside the domain")
+
+
+def _normalise_injections(scene: Scene) -> None:
+    """Fill in the amount not given: volume_fraction from particle_count / number_density,
+    mass_flow_rate from particle_rate (so that every consumer sees both)."""
+    v_p = _particle_volume(scene)
+    m_p = v_p * scene.particles.density
+    for i, inj in enumerate(scene.injection):
+        update: dict[str, Any] = {}
+        if isinstance(inj, FillInjection) and inj.volume_fraction is None:
+            assert inj.particle_count is not None
+            alpha = inj.particle_count * v_p / inj.region.volume
+            if alpha > 0.64:
+                raise ValueError(
+                    f"injection[{i}].particle_count: {inj.particle_count} particles fill "
+                    f"{alpha:.3g} of the region, above random close packing (0.64)"
+                )
+            update["volume_fraction"] = alpha
+        elif isinstance(inj, CellZoneInjection) and inj.volume_fraction is None:
+            assert inj.number_density is not None
+            alpha = inj.number_density * v_p
+            if alpha > 0.64:
+                raise ValueError(
+                    f"injection[{i}].number_density gives a volume fraction {alpha:.3g} "
+                    "above random close packing (0.64)"
+                )
+            update["volume_fraction"] = alpha
+        elif (
+            isinstance(inj, PatchInjection | ConeInjection | ConeNozzleInjection)
+            and inj.mass_flow_rate is None
+        ):
+            assert inj.particle_rate is not None
+            update["mass_flow_rate"] = inj.particle_rate * m_p
+        if update:
+            scene.injection[i] = inj.model_copy(update=update)
+
+
+MOMENT_STOCHASTIC = (
+    "model.averaging = 'moment' with isotropy 'stochastic': OpenFOAM v1912 takes exp() of 0/0 "
+    "in cells without parcels and dies of a floating-point exception; set model.isotropy = "
+    "'none' or use averaging 'dual'"
+)
+MPPIC_ONLY_KEYS = ("packing", "particle_stress", "correction_limiting", "damping", "isotropy",
+                   "time_scale", "averaging", "alpha_packed")  # fmt: skip
+COLLISION_KEYS = ("contact", "wall_model", "collision_resolution_steps", "max_interaction_distance")
+
+
+def _check_models(scene: Scene) -> None:
+    m = scene.model
+    solver = m.solver
+    if scene.fluid.turbulence == "laminar" and m.dispersion not in (None, "none"):
+        raise ValueError(
+            f"model.dispersion = {m.dispersion!r} with a laminar carrier: OpenFOAM "
+            "accepts it silently and does nothing (no k, epsilon); set fluid.turbulence to a "
+            f"RAS model ({', '.join(RAS_MODELS)}) or remove model.dispersion"
+        )
+    if solver == "icoUncoupledKinematicParcelFoam" and scene.fluid.turbulence != "laminar":
+        raise ValueError("icoUncoupledKinematicParcelFoam carries a frozen laminar flow only")
+    if scene.fluid.precursor and solver not in (None, "icoUncoupledKinematicParcelFoam"):
+        raise ValueError(
+            "fluid.precursor: the precursor's steady flow is the frozen carrier of "
+            f"icoUncoupledKinematicParcelFoam; model.solver is {solver!r}"
+        )
+    # solver applicability of every explicitly chosen model
+    if solver is not None:
+        for key, family, name in _chosen(scene):
+            cls = _catalogue.REGISTRY[family].get(name)
+            if cls is not None and solver not in cls.solvers:
+                raise ValueError(
+                    f"model.{key} = {name!r} is not available in {solver} "
+                    f"(only in {', '.join(sorted(cls.solvers))})"
+                )
+        if solver != "MPPICFoam":
+            for key in MPPIC_ONLY_KEYS:
+                if getattr(m, key) is not None and getattr(m, key) != "none":
+                    raise ValueError(f"model.{key}: MPPIC setting, but model.solver is {solver}")
+        if solver == "MPPICFoam" and m.collisions == "pairCollision":
+            raise ValueError("model.collisions: MPPICFoam ignores collisionModel; use DPMFoam")
+    if m.collisions == "none" or solver == "MPPICFoam":
+        for key in COLLISION_KEYS:
+            if getattr(m, key) is not None:
+                raise ValueError(f"model.{key}: a pairCollision setting, but collisions are off")
+    if m.packing == "none":
+        for key in ("particle_stress", "correction_limiting"):
+            if getattr(m, key) is not None:
+                raise ValueError(f"model.{key}: needs model.packing = 'explicit' or 'implicit'")
+    if (
+        m.packing == "implicit"
+        and m.particle_stress is not None
+        and (m.particle_stress.type == "Lun")
+    ):
+        raise ValueError(
+            "model.particle_stress = 'Lun' with implicit packing: OpenFOAM aborts "
+            "(Lun::dTaudTheta is not implemented); use model.packing = 'explicit'"
+        )
+    if m.packing == "implicit" and m.correction_limiting is not None:
+        raise ValueError("model.correction_limiting: only read by explicit packing")
+    if m.averaging == "moment" and m.isotropy == "stochastic":
+        raise ValueError(MOMENT_STOCHASTIC)
+    if m.time_scale is not None and m.damping in (None, "none") and m.isotropy == "none":
+        raise ValueError(
+            "model.time_scale: used by damping = 'relaxation' or isotropy = 'stochastic'"
+        )
+    if m.forces is not None:
+        seen = [f.type for f in m.forces]
+        dup = {t for t in seen if seen.count(t) > 1}
+        if dup:
+            raise ValueError(f"model.forces: {', '.join(sorted(dup))} listed twice")
+    _check_patch_interaction(scene)
+    if m.cloud_functions is not None:
+        names = {p.name for p in scene.domain.patches}
+        seen = [f.type for f in m.cloud_functions]
+        dup = {t for t in seen if seen.count(t) > 1}
+        if dup:
+            raise ValueError(f"model.cloud_functions: {', '.join(sorted(dup))} listed twice")
+        for k, fn in enumerate(m.cloud_functions):
+            for attr in fn.patch_fields:
+                bad = [n for n in getattr(fn, attr) if n not in names]
+                if bad:
+                    raise ValueError(
+                        f"model.cloud_functions[{k}].{attr}: no patch named {bad[0]!r} "
+                        f"(patches: {', '.join(sorted(names))})"
+                    )
+
+
+def _chosen(scene: Scene) -> list[tuple[str, str, str]]:
+    """(scene key, catalogue family, type) of every model the scene names explicitly."""
+    m = scene.model
+    out: list[tuple[str, str, str]] = []
+    if m.drag is not None:
+        out.append(("drag", "forces", m.drag))
+    for f in m.forces or []:
+        out.append(("forces", "forces", f.type))
+    if m.dispersion is not None:
+        out.append(("dispersion", "dispersion", m.dispersion))
+    if m.collisions is not None:
+        out.append(("collisions", "collision", m.collisions))
+    for fn in m.cloud_functions or []:
+        out.append(("cloud_functions", "cloudFunction", fn.type))
+    return out
+
+
+def _check_patch_interaction(scene: Scene) -> None:
+    model = scene.model.patch_interaction
+    patches = [p for p in scene.domain.patches if p.kind != "empty"]
+    if model == "none":
+        walls = [p.name for p in patches if p.kind == "wall"]
+        if walls:
+            raise ValueError(
+                "model.patch_interaction = 'none' leaves parcels that reach a wall untreated; "
+                f"this domain has walls ({', '.join(walls)}): use localInteraction"
+            )
+    elif model == "standardWallInteraction":
+        walls = [p for p in patches if p.kind == "wall"]
+        if len({(p.particle_interaction, p.e, p.mu) for p in walls}) > 1:
+            raise ValueError(
+                "model.patch_interaction = 'standardWallInteraction' applies one outcome, e and "
+                "mu to every wall; the wall patches differ: use localInteraction"
+            )
+        for p in patches:
+            if p.kind in ("inlet", "outlet") and p.particle_interaction != "escape":
+                raise ValueError(
+                    f"domain.patches: {p.name!r} ({p.kind}) says particles = "
+                    f"{p.particles!r}, but standardWallInteraction lets parcels escape "
+                    "through inlets and outlets: use localInteraction"
+                )
+            if p.kind == "symmetry" and p.particles not in (None, "rebound"):
+                raise ValueError(
+                    f"domain.patches: symmetry patch {p.name!r} reflects parcels under "
+                    "standardWallInteraction: use localInteraction"
+                )
+    elif model == "rebound":
+        for p in patches:
+            if p.particle_interaction != "rebound":
+                raise ValueError(
+                    f"model.patch_interaction = 'rebound' reflects parcels from every patch, "
+                    f"but {p.name!r} has particles = {p.particle_interaction!r} "
+                    "(inlets and outlets default to 'escape'): use localInteraction"
+                )
+            if p.mu != 0:
+                raise ValueError(
+                    f"model.patch_interaction = 'rebound' has no friction, but patch "
+                    f"{p.name!r} has mu = {p.mu}: use localInteraction"
+                )
+        if len({p.e for p in patches if p.kind != "symmetry"}) > 1:
+            raise ValueError(
+                "model.patch_interaction = 'rebound' applies one restitution to every patch; "
+                "the patches' e differ: use localInteraction"
+            )
 
 
 # --------------------------------------------------------------------------- loading & errors
@@ -495,26 +864,63 @@ def _allowed_keys(loc: tuple[Any, ...]) -> list[str] | None:
     return None
 
 
+def _tags() -> frozenset[str]:
+    """Discriminator tags pydantic inserts into error locations (never field names)."""
+    tags = {
+        "function-after",
+        "function-before",
+        "function-wrap",
+        "tagged-union",
+        "box",
+        "cylinder",
+        "fill",
+        "patch",
+        "patch_flow_rate",
+        "cone",
+        "cone_nozzle",
+        "cell_zone",
+    }
+    for family in ("sizeDistribution", "forces", "particleStress", "correctionLimiting",
+                   "timeScale", "cloudFunction"):  # fmt: skip
+        tags |= set(_catalogue.REGISTRY[family])
+    return frozenset(tags)
+
+
+_TAGS = _tags()
+
+
 def _loc_str(loc: tuple[Any, ...]) -> str:
     out = ""
-    for part in loc:
+    for k, part in enumerate(loc):
         if isinstance(part, int):
             out += f"[{part}]"
-        elif part in (
-            "fill",
-            "patch",
-            "fixedValue",
-            "normal",
-            "uniform",
-            "RosinRammler",
-            "massRosinRammler",
-            "function-after",
-            "tagged-union",
-        ):
-            continue  # discriminator tags pydantic inserts into the location
+        elif part in _TAGS and _tag_follows(loc[:k]):
+            continue  # a discriminator tag pydantic inserts into the location
         else:
             out += ("." if out else "") + str(part)
     return out or "(scene)"
+
+
+def _tag_follows(parent: tuple[Any, ...]) -> bool:
+    """True when the item at ``parent`` is a discriminated union (the next part is a tag)."""
+    if not parent:
+        return False
+    last = parent[-1]
+    return isinstance(last, int) or last in (
+        "size_distribution",
+        "region",
+        "particle_stress",
+        "correction_limiting",
+        "time_scale",
+        "function-before",
+        "function-after",
+        "function-wrap",
+    )
+
+
+FIELD_PREFIX = re.compile(
+    r"^((?:model|injection|domain|fluid|particles|run)[\w\[\]\.]*): (.*)$", re.S
+)
 
 
 def _problems(err: ValidationError) -> list[tuple[str, str]]:
@@ -536,14 +942,22 @@ def _problems(err: ValidationError) -> list[tuple[str, str]]:
             msg = (
                 f"must be a plain name: a letter, then letters, digits or '_' (got {e['input']!r})"
             )
-        elif "input" in e and e["type"] not in ("model_type", "dict_type"):
+        elif (
+            "input" in e
+            and e["type"] not in ("model_type", "dict_type")
+            and not isinstance(e["input"], dict)
+        ):
             shown = repr(e["input"])
             if len(shown) > 60:
                 shown = shown[:57] + "..."
             msg = f"{msg} (got {shown})"
         if msg.startswith("Value error, "):
             msg = msg[len("Value error, ") :]
-        problems.append((_loc_str(loc), msg))
+        where = _loc_str(loc)
+        named = FIELD_PREFIX.match(msg)
+        if named and where == "(scene)":
+            where, msg = named.group(1), named.group(2)
+        problems.append((where, msg))
     return problems
 
 

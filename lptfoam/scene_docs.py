@@ -12,29 +12,64 @@ from lptfoam import scene as S
 
 SECTIONS: list[tuple[str, type[BaseModel], str]] = [
     ("top level", S.Scene, "Keys at the top of the file."),
-    ("[domain]", S.Domain, "An axis-aligned box meshed by blockMesh with uniform cells."),
+    ("[domain]", S.Domain,
+     "An axis-aligned box meshed by blockMesh, uniform or graded cells per axis (a channel: "
+     "`grading = [1, { symmetric = 4 }, 1]` refines towards both y walls)."),
+    ("[domain] grading, `{ symmetric = r }`", S.SymmetricGrading,
+     "Half the cells of the axis grow from one end to the centre, half shrink to the other end."),
     ("[[domain.patches]]", S.Patch,
      "One table per patch. Every one of the six box faces (xmin ... zmax) must belong to exactly "
      "one patch. Kinds: `wall` (no-slip), `inlet` (fixed velocity), `outlet` (fixed pressure), "
      "`symmetry`, `empty` (the two faces of a 2-D direction, which must have one cell). "
-     "`particles` defaults to `escape` on inlets and outlets and `rebound` elsewhere."),
-    ("[fluid]", S.Fluid, "The carrier fluid: incompressible and Newtonian."),
+     "`particles` defaults to `escape` on inlets and outlets and `rebound` elsewhere; `e` and "
+     "`mu` (and, for walls with `wall_model = \"wallLocalSpringSliderDashpot\"`, "
+     "`youngs_modulus` and `poissons_ratio`) apply to this patch only."),
+    ("[fluid]", S.Fluid,
+     "The carrier fluid: incompressible and Newtonian. `precursor = true` (one-way scenes) "
+     "first runs simpleFoam to a steady state on the same mesh; its U and phi become the "
+     "frozen carrier (see the case's `Allpre`)."),
     ("[particles]", S.Particles, "The dispersed phase. Give `diameter` or a `size_distribution`."),
     ("[particles.size_distribution], type = \"fixedValue\"", S.FixedSize, ""),
     ("[particles.size_distribution], type = \"normal\"", S.NormalSize,
      "Normal distribution truncated to [min, max]."),
     ("[particles.size_distribution], type = \"uniform\"", S.UniformSize, ""),
     ("[particles.size_distribution], type = \"RosinRammler\" or \"massRosinRammler\"",
-     S.RosinRammlerSize, "Rosin-Rammler distribution truncated to [min, max]."),
+     S.RosinRammlerSize, "Rosin-Rammler distribution (of number, or of mass) truncated to "
+     "[min, max]."),
+    ("[particles.size_distribution], type = \"exponential\"", S.ExponentialSize,
+     "p(d) proportional to exp(-rate d), truncated to [min, max]."),
+    ("[particles.size_distribution], type = \"general\" or \"binned\"", S.GeneralSize,
+     "A table of rows `[diameter, weight]`: `general` interpolates a probability density "
+     "between the rows, `binned` treats each row as a bin."),
+    ("[particles.size_distribution], type = \"multiNormal\"", S.MultiNormalSize,
+     "A weighted sum of normal modes, truncated to [min, max]."),
     ("[[injection]], kind = \"fill\"", S.FillInjection,
-     "Parcels placed at t = 0 in a box region at a particle volume fraction."),
-    ("[[injection]] region", S.Box, "The `region` of a fill injection (inline table)."),
+     "Parcels placed at t = 0 in a box or cylinder region (manualInjection). Give "
+     "`volume_fraction` or `particle_count`. With resolved collisions the particles are kept "
+     "one diameter apart (random fills jam near 0.38, lattices hold up to 0.52)."),
+    ("[[injection]] region (box)", S.Box, "A box region (inline table)."),
+    ("[[injection]] region (cylinder)", S.Cylinder, "A cylinder region (inline table)."),
     ("[[injection]], kind = \"patch\"", S.PatchInjection,
-     "Parcels injected through a patch at a particle mass flow rate."),
+     "Parcels injected through a patch at a given velocity (patchInjection). Give "
+     "`mass_flow_rate` or `particle_rate`."),
+    ("[[injection]], kind = \"patch_flow_rate\"", S.PatchFlowRateInjection,
+     "Parcels carried in through an inlet with the carrier flow, at the carrier velocity "
+     "(patchFlowRateInjection)."),
+    ("[[injection]], kind = \"cone\"", S.ConeInjection,
+     "Point injectors spraying into a hollow cone (coneInjection)."),
+    ("[[injection]], kind = \"cone_nozzle\"", S.ConeNozzleInjection,
+     "A nozzle spraying into a cone (coneNozzleInjection): from the point, the annulus "
+     "between inner and outer diameter, or a moving point; speed given directly "
+     "(constantVelocity), from the injection pressure, or from the discharge coefficient."),
+    ("[[injection]], kind = \"cell_zone\"", S.CellZoneInjection,
+     "Parcels placed at t = 0 in the cells of a zone (cellZoneInjection); on a box domain the "
+     "zone is the cells inside `region`."),
     ("[run]", S.RunControl, "Time controls and output."),
     ("[model]", S.ModelOverrides,
      "Optional. Every key overrides one decision of the advisor (`lptfoam advise` shows them "
-     "and says when it disagrees)."),
+     "and says when it disagrees). Sub-models with parameters are given by name or as a table "
+     "`{ type = ..., <parameter> = ... }`; `lptfoam models` lists every type, its parameters, "
+     "units and defaults."),
 ]  # fmt: skip
 
 
@@ -101,8 +136,7 @@ def markdown() -> str:
         "below before anything is written. Names that reach OpenFOAM dictionaries (patch names, "
         "the fluid name) must be plain words: a letter, then letters, digits or `_`.",
         "",
-        "Examples: `cases/settling-column.toml`, `cases/aerosol-duct.toml`, "
-        "`cases/collision-box.toml`.",
+        "Examples: every `cases/*.toml`.",
         "",
         "This page is generated from the schema (`python -m lptfoam.scene_docs > "
         "docs/scene-format.md`); a test keeps it in step.",

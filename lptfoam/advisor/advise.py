@@ -17,7 +17,7 @@ from lptfoam.advisor.plan import Decision, Plan, Quantity, Warning_
 from lptfoam.physics import collisions as coll
 from lptfoam.physics import drag as drag_laws
 from lptfoam.physics import numbers, regime
-from lptfoam.scene import FillInjection, PatchInjection, Scene
+from lptfoam.scene import Scene
 
 ICO = "icoUncoupledKinematicParcelFoam"
 DENSE_MIN = 0.1  # regime.tracking_approach: DPM below, MPPIC above (Fluent DPM limit)
@@ -49,11 +49,13 @@ def _norm(v: Any) -> float:
     return math.sqrt(sum(c * c for c in v))
 
 
-def _stream_volume_fraction(scene: Scene, inj: PatchInjection) -> float:
-    """Particle volume fraction of an injected stream: volume flow / (speed * patch area)."""
-    patch = scene.domain.patch(inj.patch)
-    area = sum(scene.domain.face_area(f) for f in patch.faces)
-    return inj.mass_flow_rate / (scene.particles.density * max(_norm(inj.velocity), 1e-9) * area)
+def _injection_speed(inj: Any) -> float:
+    """Parcel injection speed [m/s] of any injection kind (0 for fills)."""
+    velocity = getattr(inj, "velocity", None)
+    if velocity is not None:
+        return _norm(velocity)
+    speed = getattr(inj, "speed", None)
+    return float(speed) if isinstance(speed, int | float) else 0.0
 
 
 def _turbulence(scene: Scene, u_flow: float) -> tuple[float, float]:
@@ -74,15 +76,8 @@ def scene_quantities(scene: Scene) -> dict[str, Quantity]:
     def note(name: str, symbol: str, value: float, unit: str = "-", source: str = "") -> None:
         qs[name] = Quantity(name, symbol, float(value), unit, source)
 
-    alphas, v_particles = [], 0.0
-    for inj in scene.injection:
-        if isinstance(inj, FillInjection):
-            alphas.append(inj.volume_fraction)
-            v_particles += inj.volume_fraction * inj.region.volume
-        else:
-            alphas.append(_stream_volume_fraction(scene, inj))
-            duration = inj.duration or max(scene.run.end_time - inj.start, 0.0)
-            v_particles += inj.mass_flow_rate * duration / p.density
+    alphas = [scene.injection_volume_fraction(i) for i in range(len(scene.injection))]
+    v_particles = sum(scene.injection_particle_volume(i) for i in range(len(scene.injection)))
     alpha = max(alphas)
     note("volume_fraction", "alpha_p", alpha, source="largest local value of the injections")
     note("mean_volume_fraction", "<alpha_p>", v_particles / scene.domain.volume,
@@ -100,7 +95,7 @@ def scene_quantities(scene: Scene) -> dict[str, Quantity]:
     note("terminal_velocity", "u_t", u_t, "m/s", "Schiller-Naumann force balance")
     u_flow = max([_norm(f.velocity)] + [_norm(pt.velocity) for pt in scene.domain.patches
                                         if pt.velocity is not None])  # fmt: skip
-    u_inj = max([0.0] + [_norm(i.velocity) for i in scene.injection if hasattr(i, "velocity")])
+    u_inj = max([0.0] + [_injection_speed(i) for i in scene.injection])
     up = [-c / g for c in f.gravity] if g > 0 else [0.0, 0.0, 1.0]
     height = sum(abs(u) * s for u, s in zip(up, scene.domain.size, strict=True))
     u_fall = min(u_t, math.sqrt(2 * g * height)) if g > 0 else 0.0
@@ -121,8 +116,7 @@ def scene_quantities(scene: Scene) -> dict[str, Quantity]:
     note("archimedes", "Ar", numbers.archimedes(d, p.density, f.density, f.viscosity, g))
     n_p = float(numbers.particle_count(1.0, v_particles, d))
     note("particle_count", "N_p", n_p, source="particle volume / (pi d^3 / 6)")
-    dx = min(s / n for s, n in zip(scene.domain.size, scene.domain.cells, strict=True))
-    note("cell_size", "dx", dx, "m", "smallest cell edge")
+    note("cell_size", "dx", scene.domain.min_cell_size, "m", "smallest cell edge (with grading)")
     note("cell_count", "N_cells", math.prod(scene.domain.cells))
     note("cost_estimate", "C", numbers.cost_estimate(max(n_p, 2.0)),
          source="N log N relative to 1e5 particles (lecture)")  # fmt: skip
@@ -267,7 +261,8 @@ def advise(scene: Scene) -> Plan:
         kw = {"basis": "alpha_p", "basis_value": alpha, "threshold": "1e-6 .. 1e-3"}
     elif track.verdict == "MPPIC":
         through_flow = any(p.kind == "inlet" for p in scene.domain.patches)
-        solver, packing = "MPPICFoam", "explicit" if through_flow else "implicit"
+        lun = m.particle_stress is not None and m.particle_stress.type == "Lun"
+        solver, packing = "MPPICFoam", "explicit" if through_flow or lun else "implicit"
         why = "dense: MPPIC parcels with a particle-stress (packing) model"
         kw = {"basis": "alpha_p", "basis_value": alpha, "threshold": f">= {DENSE_MIN}",
               "source": track.source}  # fmt: skip
@@ -331,9 +326,12 @@ def advise(scene: Scene) -> Plan:
     if alpha > plan["alpha_packed"]:
         plan.warnings.append(Warning_("packing", f"initial alpha_p {alpha:.3g} is above "
                                       f"alpha_packed {plan['alpha_packed']}"))  # fmt: skip
-    _decide(plan, "isotropy", "stochastic" if plan["packing"] != "none" else "none", None,
+    dense_mppic = plan["packing"] != "none"
+    iso = "stochastic" if dense_mppic and m.averaging != "moment" else "none"
+    _decide(plan, "isotropy", iso, m.isotropy,
             "stochastic isotropy model: collisional return to isotropy in dense regions"
-            if plan["packing"] != "none" else "dilute: no isotropy model",
+            if iso != "none" else ("moment averaging: stochastic isotropy fails in v1912"
+                                   if dense_mppic else "dilute: no isotropy model"),
             source="O'Rourke & Snider (2012) Chem. Eng. Sci. 80:39")  # fmt: skip
 
     _choose_drag(scene, plan, solver)
@@ -361,11 +359,14 @@ def _choose_forces(scene: Scene, plan: Plan) -> None:
     else:
         reasons.append(f"rho_f/rho_p = {light:.3g} <= {LIGHT_FORCE_RATIO}: pressure gradient "
                        "and virtual mass negligible")  # fmt: skip
+    user_forces = None
+    if scene.model.forces is not None:
+        user_forces = [f if isinstance(f, str) else f.type for f in scene.model.forces]
     _decide(
         plan,
         "forces",
         forces,
-        None,
+        user_forces,
         "; ".join(reasons),
         basis="rho_f/rho_p",
         basis_value=light,
@@ -444,9 +445,17 @@ def _collision_parameters(scene: Scene, plan: Plan, dt: float) -> float:
     """Soft-sphere parameters; returns the largest time step keeping sub-cycles bounded."""
     p = scene.particles
     e_star, _ = coll.openfoam_pair_moduli(p.youngs_modulus, p.poissons_ratio)
-    alpha = float(coll.openfoam_alpha_for_restitution(p.restitution, b=1.5))
     d = p.mean_diameter
     u_max = max(plan.q("reference_velocity"), 1e-3)
+    b = 1.0 if scene.model.contact == "linear" else 1.5
+    steps = scene.model.collision_resolution_steps or COLLISION_STEPS
+    if b == 1.5:  # Hertz: the restitution depends on alpha alone
+        alpha = float(coll.openfoam_alpha_for_restitution(p.restitution, b=b))
+    else:  # linear spring: it depends on mass, stiffness and impact speed too
+        m_eff = float(numbers.parcel_mass(1, d, p.density)) / 2
+        k_n = 4.0 / 3.0 * math.sqrt(d / 4) * float(e_star)
+        alpha = float(coll.openfoam_alpha_for_restitution(p.restitution, b=b, m_eff=m_eff,
+                                                          k_n=k_n, v_impact=u_max))  # fmt: skip
     t_min = float(coll.openfoam_min_collision_time(p.min_diameter, p.density, e_star, u_max))
     plan.note(
         Quantity(
@@ -458,18 +467,19 @@ def _collision_parameters(scene: Scene, plan: Plan, dt: float) -> float:
         )
     )
     sub = int(coll.openfoam_collision_subcycles(dt, p.min_diameter, p.density, e_star, u_max,
-                                                COLLISION_STEPS))  # fmt: skip
+                                                steps))  # fmt: skip
     plan.note(Quantity("collision_subcycles", "n_sub", sub, "-", SRC_OF_PAIR))
     pair = {
-        "alpha": alpha, "b": 1.5, "mu": p.friction, "resolution_steps": COLLISION_STEPS,
+        "alpha": alpha, "b": b, "mu": p.friction, "resolution_steps": steps,
         "wall_alpha": alpha, "wall_mu": p.friction, "max_interaction_distance": 2.0 * d,
     }  # fmt: skip
     plan.decide(Decision(
         "pair", pair,
-        f"Hertz contact (b = 1.5); alpha = {alpha:.4g} gives restitution {p.restitution} "
-        f"(OpenFOAM's force law integrated); {COLLISION_STEPS} steps per contact",
+        f"{'Hertz' if b == 1.5 else 'linear'} contact (b = {b}); alpha = {alpha:.4g} gives "
+        f"restitution {p.restitution} (OpenFOAM's force law integrated); {steps} steps per "
+        "contact",
         basis="e", basis_value=p.restitution, source=SRC_OF_PAIR, advised=pair))  # fmt: skip
-    return MAX_SUBCYCLES * t_min / COLLISION_STEPS
+    return MAX_SUBCYCLES * t_min / steps
 
 
 def _choose_time_step(scene: Scene, plan: Plan) -> None:

@@ -52,11 +52,25 @@ def render_files(ctx: CaseContext) -> dict[str, str]:
             "constant/kinematicCloudProperties.j2", **v
         ),
         "Allrun": render("Allrun.j2", **v),
+        "Allpre": render("Allpre.j2", **v),
     }
     if v["decomposition"]["n"] > 1:
         files["system/decomposeParDict"] = render("system/decomposeParDict.j2", **v)
     for f in ctx.fields:
         files[f"0/{f['object']}"] = render("0/field.j2", field=f)
+    if v.get("precursor"):
+        pre = "precursor/"
+        files[pre + "system/controlDict"] = render("precursor/controlDict.j2", **v)
+        files[pre + "system/fvSchemes"] = render("precursor/fvSchemes.j2", **v)
+        files[pre + "system/fvSolution"] = render("precursor/fvSolution.j2", **v)
+        files[pre + "constant/transportProperties"] = render(
+            "precursor/transportProperties.j2", **v
+        )
+        files[pre + "constant/turbulenceProperties"] = render(
+            "precursor/turbulenceProperties.j2", **v
+        )
+        for f in v["precursor"]["fields"]:
+            files[f"{pre}0/{f['object']}"] = render("0/field.j2", field=f)
     for name, points in ctx.positions.items():
         files[f"constant/{name}"] = _header("vectorField", name, "constant") + format_positions(
             points
@@ -85,8 +99,9 @@ def write_case(
             path = tmp / rel
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_text(text, encoding="utf-8")
-        allrun = tmp / "Allrun"
-        allrun.chmod(allrun.stat().st_mode | stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH)
+        for script in ("Allrun", "Allpre"):
+            path = tmp / script
+            path.chmod(path.stat().st_mode | stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH)
         (tmp / f"{dest.name}.foam").touch()  # ParaView opens the case through this file
         (tmp / SCENE_FILE).write_text(json.dumps(scene.model_dump(mode="json"), indent=2))
         (tmp / PLAN_FILE).write_text(json.dumps(plan.to_dict(), indent=2, default=str))

@@ -21,6 +21,9 @@ SHORT = {  # end time, write interval [s]: a few steps each
     "settling-column": (0.02, 0.01),
     "aerosol-duct": (0.06, 0.03),
     "collision-box": (0.01, 0.005),
+    "channel-drw": (0.002, 0.001),
+    "spray-stream": (0.004, 0.002),
+    "bead-box": (0.01, 0.005),
 }
 
 

@@ -1,0 +1,33 @@
+"""The sub-model catalogue: every OpenFOAM v1912 kinematic-cloud model lptfoam can write.
+
+``REGISTRY[family][of_type]`` is a frozen parameter class (see :mod:`lptfoam.models.base`) with
+its parameters, units, defaults and ranges, the solvers it applies to and its template
+``templates/submodels/<family>/<type>.j2``. ``EXCLUDED`` names the types deliberately left out
+and why. ``lptfoam models`` prints it all.
+"""
+
+from lptfoam.models.base import Family, Parameter, SubModel
+from lptfoam.models.registry import (
+    EXCLUDED,
+    FAMILIES,
+    REGISTRY,
+    entries,
+    families,
+    get,
+    proof_text,
+    types,
+)
+
+__all__ = [
+    "EXCLUDED",
+    "FAMILIES",
+    "REGISTRY",
+    "Family",
+    "Parameter",
+    "SubModel",
+    "entries",
+    "families",
+    "get",
+    "proof_text",
+    "types",
+]
