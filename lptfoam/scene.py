@@ -9,6 +9,7 @@ only input of the advisor and the case writer.
 from __future__ import annotations
 
 import difflib
+import functools
 import math
 import re
 import tomllib
@@ -17,11 +18,14 @@ import typing
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
+import numpy as np
 from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
+    PrivateAttr,
     ValidationError,
+    ValidationInfo,
     field_validator,
     model_validator,
 )
@@ -109,8 +113,13 @@ def _finite_vec(v: Vec3) -> Vec3:
 class Patch(_Strict):
     """A named boundary patch made of one or more faces of the box."""
 
-    name: Word = Field(description="patch name (an OpenFOAM word)")
-    faces: list[Face] = Field(min_length=1, description="box faces forming this patch")
+    name: Word = Field(
+        description="patch name (an OpenFOAM word); on an imported mesh, the name of a mesh "
+        "patch (gmsh physical surface group)"
+    )
+    faces: Annotated[list[Face], Field(min_length=1)] | None = Field(
+        None, description="box faces forming this patch (box domains only; required there)"
+    )
     kind: Literal["wall", "inlet", "outlet", "symmetry", "empty"] = Field(
         description="boundary kind"
     )
@@ -176,35 +185,68 @@ def _axis_cell_sizes(length: float, n: int, g: float | SymmetricGrading) -> list
 
 
 class Domain(_Strict):
-    """An axis-aligned box meshed by blockMesh."""
+    """An axis-aligned box meshed by blockMesh, or an imported mesh (``mesh``)."""
 
-    size: tuple[Positive, Positive, Positive] = Field(description="box edge lengths [m]")
+    size: tuple[Positive, Positive, Positive] | None = Field(
+        None, description="box edge lengths [m] (required for a box)"
+    )
     origin: Vec3 = Field((0.0, 0.0, 0.0), description="minimum corner [m]")
-    cells: tuple[
-        Annotated[int, Field(ge=1, le=2000)],
-        Annotated[int, Field(ge=1, le=2000)],
-        Annotated[int, Field(ge=1, le=2000)],
-    ] = Field(description="cells along x, y, z")
+    cells: (
+        tuple[
+            Annotated[int, Field(ge=1, le=2000)],
+            Annotated[int, Field(ge=1, le=2000)],
+            Annotated[int, Field(ge=1, le=2000)],
+        ]
+        | None
+    ) = Field(None, description="cells along x, y, z (required for a box)")
     patches: list[Patch] = Field(min_length=1, description="see [[domain.patches]]")
     grading: tuple[Grading, Grading, Grading] = Field(
         (1.0, 1.0, 1.0),
         description="per axis: last/first cell size (blockMesh simpleGrading), or "
         "`{ symmetric = r }` for cells refined towards both ends (centre/end size r)",
     )
+    mesh: Annotated[str, Field(min_length=1, max_length=1000)] | None = Field(
+        None,
+        description="an imported mesh instead of the box, relative to the scene file: a gmsh "
+        "`.msh` (patches from physical surface groups; other formats meshio reads are "
+        "converted), or an OpenFOAM case or `polyMesh` directory; replaces size, origin, "
+        "cells and grading",
+    )
+
+    _mesh: Any = PrivateAttr(None)
 
     @field_validator("origin")
     @classmethod
     def _finite_origin(cls, v: Vec3) -> Vec3:
         return _finite_vec(v)
 
+    @field_validator("mesh")
+    @classmethod
+    def _resolve_mesh(cls, v: str | None, info: ValidationInfo) -> str | None:
+        if v is None:
+            return v
+        path = Path(v).expanduser()
+        if not path.is_absolute():
+            base = (info.context or {}).get("base_dir")
+            path = Path(base if base is not None else Path.cwd()) / path
+        return str(path.resolve())
+
     @model_validator(mode="after")
     def _check_patches(self) -> Domain:
-        seen: dict[str, str] = {}
         names: set[str] = set()
         for p in self.patches:
             if p.name in names:
                 raise ValueError(f"patch name {p.name!r} used twice")
             names.add(p.name)
+        if self.mesh is not None:
+            return self._check_imported()
+        for key in ("size", "cells"):
+            if getattr(self, key) is None:
+                raise ValueError(f"{key}: required field is missing (or give 'mesh')")
+        seen: dict[str, str] = {}
+        for i, p in enumerate(self.patches):
+            if p.faces is None:
+                raise ValueError(f"patches[{i}].faces: required field is missing (a box domain)")
             for f in p.faces:
                 if f in seen:
                     raise ValueError(f"face {f} is in both patch {seen[f]!r} and {p.name!r}")
@@ -212,11 +254,13 @@ class Domain(_Strict):
         missing = [f for f in FACES if f not in seen]
         if missing:
             raise ValueError(f"faces {', '.join(missing)} belong to no patch; every face needs one")
+        assert self.cells is not None
         n_cells = self.cells[0] * self.cells[1] * self.cells[2]
         if n_cells > 2_000_000:
             raise ValueError(f"{n_cells} cells: at most 2,000,000 allowed")
         for p in self.patches:
             if p.kind == "empty":
+                assert p.faces is not None
                 axes = {f[0] for f in p.faces}
                 for ax in axes:
                     i = "xyz".index(ax)
@@ -231,6 +275,61 @@ class Domain(_Strict):
                         )
         return self
 
+    def _check_imported(self) -> Domain:
+        from lptfoam.case.mesh_import import MeshImportError
+
+        for key in ("size", "origin", "cells", "grading"):
+            if key in self.model_fields_set:
+                raise ValueError(
+                    f"{key}: a setting of the box; an imported mesh (domain.mesh) brings its own "
+                    "cells (remove it)"
+                )
+        for i, p in enumerate(self.patches):
+            if p.faces is not None:
+                raise ValueError(
+                    f"patches[{i}].faces: box faces mean nothing on an imported mesh; the patch "
+                    "is the mesh patch of the same name"
+                )
+        assert self.mesh is not None
+        path = Path(self.mesh)
+        try:
+            stat = path.stat()
+            info = _load_mesh(str(path), stat.st_mtime_ns, stat.st_size)
+        except FileNotFoundError:
+            raise ValueError(
+                f"mesh: no such file or directory: {path} (a relative path is taken relative "
+                "to the scene file)"
+            ) from None
+        except MeshImportError as err:
+            raise ValueError(f"mesh: {err}") from None
+        mesh_names = info.patch_names
+        listed = ", ".join(mesh_names)
+        for i, p in enumerate(self.patches):
+            if p.name not in info.patch_areas:
+                raise ValueError(
+                    f"patches[{i}].name: the mesh has no patch {p.name!r} (its patches: {listed})"
+                )
+        unassigned = [n for n in mesh_names if n not in {p.name for p in self.patches}]
+        if unassigned:
+            raise ValueError(
+                f"patches: mesh patch(es) {', '.join(unassigned)} have no kind; give each a "
+                f"[[domain.patches]] table with name and kind (the mesh's patches: {listed})"
+            )
+        if info.n_cells > 2_000_000:
+            raise ValueError(f"mesh: {info.n_cells} cells: at most 2,000,000 allowed")
+        self._mesh = info
+        return self
+
+    @property
+    def imported(self) -> bool:
+        """True for an imported mesh (``domain.mesh``), False for the blockMesh box."""
+        return self.mesh is not None
+
+    @property
+    def mesh_info(self) -> Any:
+        """The measured imported mesh (:class:`lptfoam.case.mesh_import.MeshInfo`) or None."""
+        return self._mesh
+
     def patch(self, name: str) -> Patch:
         for p in self.patches:
             if p.name == name:
@@ -238,13 +337,61 @@ class Domain(_Strict):
         raise KeyError(name)
 
     @property
+    def extent(self) -> Vec3:
+        """Edge lengths of the bounding box [m] (the box's size)."""
+        if self._mesh is not None:
+            e = self._mesh.upper - self._mesh.lower
+            return (float(e[0]), float(e[1]), float(e[2]))
+        assert self.size is not None
+        return self.size
+
+    @property
+    def lower(self) -> Vec3:
+        """Minimum corner of the bounding box [m]."""
+        if self._mesh is not None:
+            lo = self._mesh.lower
+            return (float(lo[0]), float(lo[1]), float(lo[2]))
+        return self.origin
+
+    @property
     def volume(self) -> float:
+        """Volume of the domain [m3] (of the cells, for an imported mesh)."""
+        if self._mesh is not None:
+            return float(self._mesh.volume)
+        assert self.size is not None
         return self.size[0] * self.size[1] * self.size[2]
 
+    @property
+    def n_cells(self) -> int:
+        if self._mesh is not None:
+            return int(self._mesh.n_cells)
+        assert self.cells is not None
+        return self.cells[0] * self.cells[1] * self.cells[2]
+
     def face_area(self, face: str) -> float:
+        """Area of one face of the box [m2]."""
         i = "xyz".index(face[0])
-        a, b = [self.size[j] for j in range(3) if j != i]
+        a, b = [self.extent[j] for j in range(3) if j != i]
         return a * b
+
+    def patch_area(self, name: str) -> float:
+        """Area of a patch [m2]."""
+        if self._mesh is not None:
+            return float(np.linalg.norm(self._mesh.patch_areas[name], axis=1).sum())
+        faces = self.patch(name).faces or []
+        return sum(self.face_area(f) for f in faces)
+
+    def inflow(self, name: str, velocity: Vec3) -> float:
+        """Volume flow [m3/s] into the domain through patch ``name`` at ``velocity``."""
+        if self._mesh is not None:
+            flux = self._mesh.patch_areas[name] @ np.asarray(velocity, float)
+            return float(np.maximum(0.0, -flux).sum())
+        total = 0.0
+        for f in self.patch(name).faces or []:
+            i = "xyz".index(f[0])
+            inward = 1.0 if f.endswith("min") else -1.0
+            total += max(0.0, inward * velocity[i]) * self.face_area(f)
+        return total
 
     @property
     def is_2d(self) -> bool:
@@ -252,7 +399,8 @@ class Domain(_Strict):
 
     @property
     def upper(self) -> Vec3:
-        o, sz = self.origin, self.size
+        """Maximum corner of the bounding box [m]."""
+        o, sz = self.lower, self.extent
         return (o[0] + sz[0], o[1] + sz[1], o[2] + sz[2])
 
     @property
@@ -260,21 +408,54 @@ class Domain(_Strict):
         return any(not (isinstance(g, float | int) and g == 1) for g in self.grading)
 
     def cell_sizes(self, axis: int) -> list[float]:
-        """Cell sizes along ``axis`` (0, 1, 2) [m]."""
+        """Cell sizes along ``axis`` (0, 1, 2) of the box [m]."""
+        assert self.size is not None and self.cells is not None, "a box domain only"
         return _axis_cell_sizes(self.size[axis], self.cells[axis], self.grading[axis])
 
     @property
     def min_cell_size(self) -> float:
         """The smallest cell edge, grading included [m]."""
+        if self._mesh is not None:
+            return float(self._mesh.min_edge)
         return min(min(self.cell_sizes(i)) for i in range(3))
 
     def contains(self, lo: Vec3, hi: Vec3, tol: float = 1e-12) -> int | None:
-        """None if the box [lo, hi] lies inside the domain, else the first offending axis."""
-        top = self.upper
+        """None if the box [lo, hi] lies inside the bounding box, else the first offending axis."""
+        bottom, top = self.lower, self.upper
         for k in range(3):
-            if lo[k] < self.origin[k] - tol or hi[k] > top[k] + tol:
+            if lo[k] < bottom[k] - tol or hi[k] > top[k] + tol:
                 return k
         return None
+
+    def inside(self, points: Any) -> np.ndarray:
+        """For each point (N, 3): does it lie in the domain (in a cell of an imported mesh)?"""
+        p = np.asarray(points, float).reshape(-1, 3)
+        if self._mesh is not None:
+            return self._mesh.inside(p)
+        return np.all((p >= np.asarray(self.lower)) & (p <= np.asarray(self.upper)), axis=1)
+
+    def region_volume(self, region: Any) -> float:
+        """Volume of the part of a fill region (Box, Cylinder) inside the domain [m3].
+
+        The region itself on a box (it must lie inside); on an imported mesh the region's
+        volume times the fraction of 20,000 seeded random points of it that lie in a cell.
+        """
+        if self._mesh is None:
+            return float(region.volume)
+        return float(region.volume) * self._mesh.inside_fraction(region)
+
+    def zone_volume(self, zone: str) -> float | None:
+        """Volume of a cell zone of an imported mesh [m3] (None if the mesh has none such)."""
+        if self._mesh is None:
+            return None
+        return self._mesh.zones.get(zone)
+
+
+@functools.lru_cache(maxsize=16)
+def _load_mesh(path: str, mtime_ns: int, size: int) -> Any:
+    from lptfoam.case.mesh_import import load_mesh
+
+    return load_mesh(path)
 
 
 class Fluid(_Strict):
@@ -519,8 +700,15 @@ class Scene(_Strict):
         inj = self.injection[i]
         if isinstance(inj, FillInjection | CellZoneInjection):
             assert inj.volume_fraction is not None
-            region = inj.region if inj.region is not None else None
-            vol = region.volume if region is not None else self.domain.volume
+            if inj.region is not None:
+                vol = self.domain.region_volume(inj.region)
+            else:
+                zone = (
+                    self.domain.zone_volume(inj.zone)
+                    if isinstance(inj, CellZoneInjection)
+                    else None
+                )
+                vol = zone if zone is not None else self.domain.volume
             return inj.volume_fraction * vol
         duration = inj.duration or max(self.run.end_time - inj.start, 0.0)
         if isinstance(inj, PatchFlowRateInjection):
@@ -543,8 +731,7 @@ class Scene(_Strict):
         q = inj.mass_flow_rate / self.particles.density
         speed = max(math.hypot(*inj.velocity), 1e-9)
         if isinstance(inj, PatchInjection):
-            patch = self.domain.patch(inj.patch)
-            area = sum(self.domain.face_area(f) for f in patch.faces)
+            area = self.domain.patch_area(inj.patch)
         elif isinstance(inj, ConeNozzleInjection) and inj.method == "disc":
             area = math.pi / 4 * (inj.outer_diameter**2 - inj.inner_diameter**2)
         else:
@@ -568,12 +755,7 @@ def inflow_rate(scene: Scene, patch: str) -> float:
     p = scene.domain.patch(patch)
     if p.velocity is None:
         return 0.0
-    total = 0.0
-    for f in p.faces:
-        i = "xyz".index(f[0])
-        inward = 1.0 if f.endswith("min") else -1.0
-        total += max(0.0, inward * p.velocity[i]) * scene.domain.face_area(f)
-    return total
+    return scene.domain.inflow(patch, p.velocity)
 
 
 def _check_injections(scene: Scene) -> None:
@@ -604,9 +786,24 @@ def _check_injections(scene: Scene) -> None:
             if axis is not None:
                 raise ValueError(
                     f"{where}.region: must lie inside the domain "
-                    f"[{dom.origin}, {dom.upper}] (axis {'xyz'[axis]})"
+                    f"[{dom.lower}, {dom.upper}] (axis {'xyz'[axis]})"
                 )
-        if isinstance(inj, CellZoneInjection):
+            if dom.imported and dom.region_volume(inj.region) <= 0:
+                raise ValueError(f"{where}.region: no part of it lies inside the mesh's cells")
+        if isinstance(inj, CellZoneInjection) and dom.imported:
+            zones_of_mesh = dom.mesh_info.zones
+            if inj.region is not None:
+                raise ValueError(
+                    f"{where}.region: on an imported mesh the zone is the mesh's own cell zone "
+                    f"(a gmsh physical volume); remove region (mesh zones: "
+                    f"{', '.join(zones_of_mesh) or 'none'})"
+                )
+            if inj.zone not in zones_of_mesh:
+                raise ValueError(
+                    f"{where}.zone: the mesh has no cell zone {inj.zone!r} (mesh zones: "
+                    f"{', '.join(zones_of_mesh) or 'none'})"
+                )
+        elif isinstance(inj, CellZoneInjection):
             if inj.region is None:
                 raise ValueError(
                     f"{where}.region: a box domain has no cell zones of its own; give the box "
@@ -618,7 +815,12 @@ def _check_injections(scene: Scene) -> None:
         if isinstance(inj, ConeInjection | ConeNozzleInjection):
             points = inj.points if isinstance(inj, ConeInjection) else [inj.position]
             for p in points:
-                if dom.contains(p, p, tol=-1e-12) is not None:
+                outside = (
+                    not bool(dom.inside([p])[0])
+                    if dom.imported
+                    else dom.contains(p, p, tol=-1e-12) is not None
+                )
+                if outside:
                     raise ValueError(f"{where}: injector position {p} lies outside the domain")
 
 
@@ -631,7 +833,7 @@ def _normalise_injections(scene: Scene) -> None:
         update: dict[str, Any] = {}
         if isinstance(inj, FillInjection) and inj.volume_fraction is None:
             assert inj.particle_count is not None
-            alpha = inj.particle_count * v_p / inj.region.volume
+            alpha = inj.particle_count * v_p / scene.domain.region_volume(inj.region)
             if alpha > 0.64:
                 raise ValueError(
                     f"injection[{i}].particle_count: {inj.particle_count} particles fill "
@@ -923,6 +1125,9 @@ FIELD_PREFIX = re.compile(
 )
 
 
+SUB_FIELD = re.compile(r"^(([a-z_]+)(?:\[\d+\])?(?:\.[a-z_]+)*): (.*)$", re.S)
+
+
 def _problems(err: ValidationError) -> list[tuple[str, str]]:
     problems = []
     for e in err.errors(include_url=False):
@@ -957,14 +1162,25 @@ def _problems(err: ValidationError) -> list[tuple[str, str]]:
         named = FIELD_PREFIX.match(msg)
         if named and where == "(scene)":
             where, msg = named.group(1), named.group(2)
+        else:  # "size: ..." from a validator of the table at loc names one of its keys
+            sub = SUB_FIELD.match(msg)
+            if sub and sub.group(2) in (_allowed_keys((*loc, "")) or ()):
+                where, msg = f"{where}.{sub.group(1)}", sub.group(3)
         problems.append((where, msg))
     return problems
 
 
-def parse_scene(data: dict[str, Any], source: str = "<scene>") -> Scene:
-    """Validate a scene mapping; raises :class:`SceneError` listing every problem."""
+def parse_scene(
+    data: dict[str, Any], source: str = "<scene>", base_dir: str | Path | None = None
+) -> Scene:
+    """Validate a scene mapping; raises :class:`SceneError` listing every problem.
+
+    ``base_dir`` is where a relative ``domain.mesh`` path starts (the scene file's folder;
+    the current directory when not given).
+    """
     try:
-        return Scene.model_validate(data)
+        context = {"base_dir": Path(base_dir)} if base_dir is not None else None
+        return Scene.model_validate(data, context=context)
     except ValidationError as err:
         raise SceneError(source, _problems(err)) from None
 
@@ -980,4 +1196,4 @@ def load_scene(path: str | Path) -> Scene:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise SceneError(str(path), [("(TOML)", str(exc))]) from None
-    return parse_scene(data, str(path))
+    return parse_scene(data, str(path), base_dir=path.resolve().parent)

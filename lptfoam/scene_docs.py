@@ -14,12 +14,20 @@ SECTIONS: list[tuple[str, type[BaseModel], str]] = [
     ("top level", S.Scene, "Keys at the top of the file."),
     ("[domain]", S.Domain,
      "An axis-aligned box meshed by blockMesh, uniform or graded cells per axis (a channel: "
-     "`grading = [1, { symmetric = 4 }, 1]` refines towards both y walls)."),
+     "`grading = [1, { symmetric = 4 }, 1]` refines towards both y walls); or an imported "
+     "mesh: `mesh = \"meshes/duct.msh\"` (gmsh 2.2 ASCII, or any format meshio reads, "
+     "converted; the case runs gmshToFoam on its copy `mesh.msh`) or a directory holding a "
+     "`constant/polyMesh` (copied into the case). With `mesh`, leave out `size`, `origin`, "
+     "`cells` and `grading`: the advisor measures the mesh (bounding box, volume, smallest "
+     "cell edge, patch areas). Fill regions may reach outside an imported mesh: parcels are "
+     "placed in its cells only, and their number follows the covered volume."),
     ("[domain] grading, `{ symmetric = r }`", S.SymmetricGrading,
      "Half the cells of the axis grow from one end to the centre, half shrink to the other end."),
     ("[[domain.patches]]", S.Patch,
      "One table per patch. Every one of the six box faces (xmin ... zmax) must belong to exactly "
-     "one patch. Kinds: `wall` (no-slip), `inlet` (fixed velocity), `outlet` (fixed pressure), "
+     "one patch; on an imported mesh, every mesh patch (gmsh physical surface group, or "
+     "`boundary` entry) needs a table of the same `name` (no `faces`). Kinds: `wall` "
+     "(no-slip), `inlet` (fixed velocity), `outlet` (fixed pressure), "
      "`symmetry`, `empty` (the two faces of a 2-D direction, which must have one cell). "
      "`particles` defaults to `escape` on inlets and outlets and `rebound` elsewhere; `e` and "
      "`mu` (and, for walls with `wall_model = \"wallLocalSpringSliderDashpot\"`, "
@@ -63,7 +71,8 @@ SECTIONS: list[tuple[str, type[BaseModel], str]] = [
      "(constantVelocity), from the injection pressure, or from the discharge coefficient."),
     ("[[injection]], kind = \"cell_zone\"", S.CellZoneInjection,
      "Parcels placed at t = 0 in the cells of a zone (cellZoneInjection); on a box domain the "
-     "zone is the cells inside `region`."),
+     "zone is the cells inside `region`; on an imported gmsh mesh it is a physical volume "
+     "group (leave out `region`)."),
     ("[run]", S.RunControl, "Time controls and output."),
     ("[model]", S.ModelOverrides,
      "Optional. Every key overrides one decision of the advisor (`lptfoam advise` shows them "

@@ -62,7 +62,7 @@ def _turbulence(scene: Scene, u_flow: float) -> tuple[float, float]:
     """Carrier k and epsilon from intensity and length scale (standard inlet estimates)."""
     f = scene.fluid
     k = 1.5 * (f.turbulence_intensity * max(u_flow, 1e-3)) ** 2
-    length = f.mixing_length or 0.07 * min(scene.domain.size)
+    length = f.mixing_length or 0.07 * min(scene.domain.extent)
     return k, CMU**0.75 * k**1.5 / length
 
 
@@ -97,7 +97,7 @@ def scene_quantities(scene: Scene) -> dict[str, Quantity]:
                                         if pt.velocity is not None])  # fmt: skip
     u_inj = max([0.0] + [_injection_speed(i) for i in scene.injection])
     up = [-c / g for c in f.gravity] if g > 0 else [0.0, 0.0, 1.0]
-    height = sum(abs(u) * s for u, s in zip(up, scene.domain.size, strict=True))
+    height = sum(abs(u) * s for u, s in zip(up, scene.domain.extent, strict=True))
     u_fall = min(u_t, math.sqrt(2 * g * height)) if g > 0 else 0.0
     note("fall_velocity", "u_fall", u_fall, "m/s", "min(u_t, sqrt(2 g H)), H the height along g")
     u_ref = max(u_flow, u_fall, u_inj, 1e-6)
@@ -109,7 +109,7 @@ def scene_quantities(scene: Scene) -> dict[str, Quantity]:
     f_sn = float(drag_laws.SchillerNaumann().drag_factor(max(re_p, 1e-12)))
     note("relaxation_time", "tau_v", tau_p / f_sn, "s",
          "tau_p / (1 + 0.15 Re_p^0.687): velocity relaxation with finite-Re drag")  # fmt: skip
-    length = min(scene.domain.size)
+    length = min(scene.domain.extent)
     tau_f = float(numbers.flow_time_scale(length, u_ref))
     note("flow_time", "tau_f", tau_f, "s", "smallest box edge / U_ref")
     note("stokes_number", "St", numbers.stokes_number(tau_p / f_sn, tau_f), source="tau_v / tau_f")
@@ -117,7 +117,7 @@ def scene_quantities(scene: Scene) -> dict[str, Quantity]:
     n_p = float(numbers.particle_count(1.0, v_particles, d))
     note("particle_count", "N_p", n_p, source="particle volume / (pi d^3 / 6)")
     note("cell_size", "dx", scene.domain.min_cell_size, "m", "smallest cell edge (with grading)")
-    note("cell_count", "N_cells", math.prod(scene.domain.cells))
+    note("cell_count", "N_cells", scene.domain.n_cells)
     note("cost_estimate", "C", numbers.cost_estimate(max(n_p, 2.0)),
          source="N log N relative to 1e5 particles (lecture)")  # fmt: skip
     if f.turbulence != "laminar":

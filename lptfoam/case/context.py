@@ -124,7 +124,7 @@ def _turbulence_values(scene: Scene) -> dict[str, float]:
         + [1e-3]
     )
     k = 1.5 * (scene.fluid.turbulence_intensity * u_ref) ** 2
-    length = scene.fluid.mixing_length or 0.07 * min(scene.domain.size)
+    length = scene.fluid.mixing_length or 0.07 * min(scene.domain.extent)
     eps = CMU**0.75 * k**1.5 / length
     omega = math.sqrt(k) / (CMU**0.25 * length)
     return {"k": k, "epsilon": eps, "omega": omega}
@@ -350,6 +350,7 @@ def _mesh(scene: Scene, zones: list[tuple[str, Any]]) -> dict[str, Any]:
                     if yes:
                         faces[f].append(tuple(hexv[v] for v in FACE_VERTICES[f]))  # type: ignore[arg-type]
     return {
+        "imported": None,
         "vertices": vertices,
         "blocks": blocks,
         "cells": dom.cells,
@@ -362,7 +363,63 @@ def _mesh(scene: Scene, zones: list[tuple[str, Any]]) -> dict[str, Any]:
     }  # fmt: skip
 
 
+def _imported_mesh(scene: Scene) -> dict[str, Any]:
+    """An imported mesh: how it reaches constant/polyMesh and the type of each patch."""
+    info = scene.domain.mesh_info
+    return {
+        "imported": {"format": info.format, "file": "mesh.msh", "source": str(info.source)},
+        "n_cells": info.n_cells,
+        "patches": [{"name": p.name, "type": MESH_PATCH_TYPE[p.kind]}
+                    for p in scene.domain.patches],
+    }  # fmt: skip
+
+
 # ---------------------------------------------------------------------------- injections
+
+
+class InMesh:
+    """A fill region cut to the cells of an imported mesh (for positions.fill_region).
+
+    Candidates are drawn in the region and kept only if they lie in a cell, so OpenFOAM never
+    meets a parcel outside the mesh ("Cannot find parcel injection cell").
+    """
+
+    def __init__(self, region: Any, domain: Any, shape: Any = None):
+        from lptfoam.case.positions import _BoxShape, _CylShape
+
+        self.region, self.domain = region, domain
+        if shape is None:
+            if hasattr(region, "radius"):
+                shape = _CylShape(region.base, region.tip, region.radius)
+            else:
+                shape = _BoxShape(region.min, region.max)
+        self.shape = shape
+
+    def shrunk(self, margin: float) -> InMesh:
+        return InMesh(self.region, self.domain, self.shape.shrunk(margin))
+
+    @property
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.shape.bounds
+
+    @property
+    def volume(self) -> float:
+        return float(self.shape.volume) * self.domain.mesh_info.inside_fraction(self.region)
+
+    def inside(self, p: np.ndarray) -> np.ndarray:
+        return self.shape.inside(p) & self.domain.inside(p)
+
+    def sample(self, rng: np.random.Generator, k: int) -> np.ndarray:
+        out: list[np.ndarray] = []
+        have = 0
+        for _ in range(1000):
+            batch = self.shape.sample(rng, max(64, 2 * (k - have)))
+            batch = batch[self.domain.inside(batch)]
+            out.append(batch)
+            have += len(batch)
+            if have >= k:
+                return np.concatenate(out)[:k]
+        raise FillError("the fill region hardly overlaps the mesh's cells")
 
 
 def _injections(
@@ -385,28 +442,42 @@ def _injections(
                   "type": inj.of_type}  # fmt: skip
         if isinstance(inj, FillInjection):
             assert inj.volume_fraction is not None
-            n_particles = inj.volume_fraction * inj.region.volume / v_p
+            region_volume = scene.domain.region_volume(inj.region)
+            n_particles = inj.volume_fraction * region_volume / v_p
             n_parcels = max(1, round(n_particles / ppp))
             file = "kinematicCloudPositions" if i == 0 else f"kinematicCloudPositions{i}"
             min_distance = scene.particles.max_diameter if collide and ppp <= 1 else 0.0
             try:
-                positions[file] = fill_shape(
-                    inj.region, n_parcels, inj.arrangement, inj.seed, min_distance
-                )
+                if scene.domain.imported:
+                    from lptfoam.case.positions import fill_region
+
+                    shape = InMesh(inj.region, scene.domain)
+                    positions[file] = fill_region(
+                        shape, n_parcels, inj.arrangement, inj.seed, min_distance
+                    )
+                else:
+                    positions[file] = fill_shape(
+                        inj.region, n_parcels, inj.arrangement, inj.seed, min_distance
+                    )
             except FillError as err:
                 raise ValueError(f"injection[{i}]: {err}") from None
             injections.append({
                 **common, "soi": 0, "mass_total": n_parcels * ppp * m_particle,
                 "positions_file": file, "U0": inj.velocity,
+                "covered": region_volume / inj.region.volume,
             })  # fmt: skip
             continue
         if isinstance(inj, CellZoneInjection):
-            assert inj.volume_fraction is not None and inj.region is not None
-            zones.append((inj.zone, inj.region))
+            assert inj.volume_fraction is not None
+            if inj.region is not None:
+                zones.append((inj.zone, inj.region))
+                zone_volume = inj.region.volume
+            else:  # a cell zone of an imported mesh
+                zone_volume = scene.domain.zone_volume(inj.zone) or 0.0
             injections.append({
                 **common, "soi": 0, "zone": inj.zone, "U0": inj.velocity,
                 "number_density": inj.volume_fraction / v_p / ppp,
-                "mass_total": inj.volume_fraction * inj.region.volume * rho_p,
+                "mass_total": inj.volume_fraction * zone_volume * rho_p,
             })  # fmt: skip
             continue
         duration = inj.duration or max(end - inj.start, 1e-12)
@@ -694,7 +765,7 @@ def build_context(scene: Scene, plan: Plan, n_procs: int = 1) -> CaseContext:
         "mppic": mppic,
         "functions": functions,
     }
-    mesh = _mesh(scene, zones)
+    mesh = _imported_mesh(scene) if scene.domain.imported else _mesh(scene, zones)
     control = {
         "end_time": scene.run.end_time,
         "delta_t": plan["time_step"],
@@ -704,7 +775,7 @@ def build_context(scene: Scene, plan: Plan, n_procs: int = 1) -> CaseContext:
         "write_precision": 10,
         "time_precision": 8,
     }
-    split = _split(n_procs, scene.domain.cells)
+    split = _split(n_procs, scene.domain.cells or scene.domain.extent)
     precursor = None
     if scene.fluid.precursor:
         precursor = {
@@ -730,7 +801,7 @@ def build_context(scene: Scene, plan: Plan, n_procs: int = 1) -> CaseContext:
     return CaseContext(variables, _fields(scene, solver, turb), positions)
 
 
-def _split(n: int, cells: tuple[int, int, int]) -> tuple[int, int, int]:
+def _split(n: int, cells: tuple[float, float, float]) -> tuple[int, int, int]:
     """Split ``n`` subdomains along the longest cell directions (for method simple)."""
     split = [1, 1, 1]
     remaining = n

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from lptfoam.advisor.plan import Plan
 from lptfoam.case.context import CaseContext, build_context
+from lptfoam.case.mesh_import import copy_mesh
 from lptfoam.case.positions import format_positions
 from lptfoam.case.render import render
 from lptfoam.scene import Scene
@@ -42,7 +43,6 @@ def render_files(ctx: CaseContext) -> dict[str, str]:
     v = ctx.variables
     files = {
         "system/controlDict": render("system/controlDict.j2", **v),
-        "system/blockMeshDict": render("system/blockMeshDict.j2", **v),
         "system/fvSchemes": render("system/fvSchemes.j2", **v),
         "system/fvSolution": render("system/fvSolution.j2", **v),
         "constant/g": render("constant/g.j2", **v),
@@ -54,6 +54,11 @@ def render_files(ctx: CaseContext) -> dict[str, str]:
         "Allrun": render("Allrun.j2", **v),
         "Allpre": render("Allpre.j2", **v),
     }
+    imported = v["mesh"]["imported"]
+    if not imported:
+        files["system/blockMeshDict"] = render("system/blockMeshDict.j2", **v)
+    elif imported["format"] == "gmsh":
+        files["system/changeDictionaryDict"] = render("system/changeDictionaryDict.j2", **v)
     if v["decomposition"]["n"] > 1:
         files["system/decomposeParDict"] = render("system/decomposeParDict.j2", **v)
     for f in ctx.fields:
@@ -71,9 +76,18 @@ def render_files(ctx: CaseContext) -> dict[str, str]:
         )
         for f in v["precursor"]["fields"]:
             files[f"{pre}0/{f['object']}"] = render("0/field.j2", field=f)
+    notes = {inj.get("positions_file"): inj.get("covered", 1.0)
+             for inj in v["cloud"]["injections"]}  # fmt: skip
     for name, points in ctx.positions.items():
-        files[f"constant/{name}"] = _header("vectorField", name, "constant") + format_positions(
-            points
+        note = ""
+        if imported and name in notes:
+            note = (
+                f"// {len(points)} parcels placed in the imported mesh's cells only: "
+                f"{notes[name]:.1%} of the fill region lies inside the mesh, and the parcel "
+                "count follows that volume\n"
+            )
+        files[f"constant/{name}"] = (
+            _header("vectorField", name, "constant") + note + format_positions(points)
         )
     return files
 
@@ -99,6 +113,9 @@ def write_case(
             path = tmp / rel
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_text(text, encoding="utf-8")
+        if scene.domain.imported:
+            types = {p["name"]: p["type"] for p in ctx.variables["mesh"]["patches"]}
+            copy_mesh(scene.domain.mesh_info, tmp, types)
         for script in ("Allrun", "Allpre"):
             path = tmp / script
             path.chmod(path.stat().st_mode | stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH)

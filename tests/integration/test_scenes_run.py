@@ -24,6 +24,7 @@ SHORT = {  # end time, write interval [s]: a few steps each
     "channel-drw": (0.002, 0.001),
     "spray-stream": (0.004, 0.002),
     "bead-box": (0.01, 0.005),
+    "imported-mesh": (0.004, 0.002),
 }
 
 
@@ -31,7 +32,7 @@ def short_scene(name: str, end: float, write: float):
     data = tomllib.loads((CASES / f"{name}.toml").read_text())
     data["run"]["end_time"] = end
     data["run"]["write_interval"] = write
-    return parse_scene(data, name)
+    return parse_scene(data, name, base_dir=CASES)  # imported meshes are relative to cases/
 
 
 @pytest.mark.parametrize("name", sorted(SHORT))
