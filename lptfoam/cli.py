@@ -145,17 +145,32 @@ def generate(scene: str, out: str, force: bool) -> None:
 @click.option("--force", is_flag=True, help="Replace an existing case folder.")
 @click.option("--timeout", type=float, default=None, help="Wall-clock limit of the solver [s].")
 @click.option("--stall-timeout", type=float, default=300.0, show_default=True,
-              help="Stop if the solver prints nothing for this long [s].")  # fmt: skip
+              help="Stop if no new time step comes for this long [s].")  # fmt: skip
 @click.option("--no-report", is_flag=True, help="Skip report.html.")
 @click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=1, show_default=True,
-              help="MPI ranks (decomposePar, mpirun, reconstructPar).")
+              help="MPI ranks (decomposePar, mpirun, reconstructPar).")  # fmt: skip
 @click.option("--resume", is_flag=True, help="Continue an existing case from its latest time.")
+@click.option("--courant-limit", type=float, default=50.0, show_default=True,
+              help="Stop and report divergence when the Courant number passes this.")  # fmt: skip
+@click.option("--max-subcycles", type=click.IntRange(0), default=1000, show_default=True,
+              help="Stop when collisions need more sub-cycles per step (0: no limit).")  # fmt: skip
+@click.option("--strict", is_flag=True,
+              help="Also fail (exit 1) on a warning (e.g. under-resolved particles).")  # fmt: skip
 def run(target: str, out: str | None, force: bool, timeout: float | None,
-        stall_timeout: float, no_report: bool, n_procs: int, resume: bool) -> None:  # fmt: skip
-    """Generate (for a scene file), run and report TARGET (a scene file or a case folder)."""
+        stall_timeout: float, no_report: bool, n_procs: int, resume: bool,
+        courant_limit: float, max_subcycles: int, strict: bool) -> None:  # fmt: skip
+    """Generate (for a scene file), run and report TARGET (a scene file or a case folder).
+
+    TARGET may be any OpenFOAM case (a tutorial, a hand-made case): lptfoam runs its mesh and
+    preparation steps (a tutorial Allrun's runApplication lines), the solver with live progress,
+    a wall-clock TIMEOUT and stall detection, and diagnoses the outcome; every step has its own
+    log.<step>. Ctrl-C writes the current time and stops; --resume continues from the latest
+    complete time. lptfoam never renumbers a mesh: renumberMesh corrupts the barycentric parcel
+    positions of a decomposed cloud, so an Allrun that renumbers a decomposed case with a cloud
+    is refused. Exit codes: 0 success, 1 failed run (with --strict also a run with warnings),
+    2 bad input, 130 interrupted.
+    """
     path = Path(target)
-    context: dict[str, Any] = {}
-    alpha_packed = None
     if path.is_file():
         if not out:
             out = str(Path("runs") / path.stem)
@@ -168,74 +183,119 @@ def run(target: str, out: str | None, force: bool, timeout: float | None,
             sc, plan, case = _generate(target, out, force, n_procs)
             case_dir = case.path
             timeout = timeout if timeout is not None else sc.run.timeout
-            context = {
-                "tau_p": plan.q("response_time"),
-                "delta_t": plan["time_step"],
-                "integration": plan["integration"],
-            }
-            if plan.get("packing", "none") != "none":
-                alpha_packed = plan["alpha_packed"]
     else:
         if not (path / "system" / "controlDict").exists():
             click.echo(f"{target}: not a scene file nor an OpenFOAM case (no system/controlDict)",
                        err=True)  # fmt: skip
             sys.exit(EXIT_BAD_INPUT)
+        if out or force:
+            click.echo("-o/--force apply to a scene file, not to a case folder", err=True)
+            sys.exit(EXIT_BAD_INPUT)
         case_dir = path.resolve()
-    result = _run_with_progress(case_dir, timeout, stall_timeout, context, alpha_packed,
-                                n_procs, resume)  # fmt: skip
+    result = _run_with_progress(case_dir, timeout, stall_timeout, {}, None, n_procs, resume,
+                                courant_limit=courant_limit,
+                                max_subcycles=max_subcycles or None)  # fmt: skip
     console = _console()
     d = result.diagnosis
+    failed = not result.ok or (strict and d.severity != "ok")
     if result.ok:
-        console.print(f"[green]success[/green] {d.message} ({result.wall_time:.1f} s)")
+        word = "[yellow]success with warnings" if d.severity != "ok" else "[green]success"
+        console.print(f"{word}[/] {d.message} ({result.wall_time:.1f} s)")
     else:
         console.print(f"[red]{d.kind}[/red]: {d.message}")
         if d.cause:
             console.print(f"  likely cause: {d.cause}")
         if d.suggestion:
             console.print(f"  suggestion: {d.suggestion}")
+    for note in d.notes:
+        console.print(f"  note: {note}")
+    console.print(f"logs: {case_dir}/log.*  run record: {case_dir}/lptfoam-run.json")
     if not no_report:
-        from lptfoam.report.html import write_report
+        try:
+            from lptfoam.report.html import write_report
 
-        report = write_report(case_dir)
-        console.print(f"report: {report}")
-    sys.exit(0 if result.ok else EXIT_FAILED)
+            report = write_report(case_dir)
+            console.print(f"report: {report}")
+        except Exception as err:  # a report problem must not hide the run's outcome
+            console.print(f"[yellow]report not written[/yellow]: {err}")
+    sys.exit(EXIT_FAILED if failed else 0)
+
+
+def _fmt_seconds(s: float | None) -> str:
+    if s is None or s != s:
+        return "-:--"
+    s = int(round(s))
+    h, rest = divmod(s, 3600)
+    m, sec = divmod(rest, 60)
+    return f"{h}:{m:02d}:{sec:02d}" if h else f"{m}:{sec:02d}"
 
 
 def _run_with_progress(case_dir: Path, timeout: float | None, stall_timeout: float,
                        context: dict[str, Any], alpha_packed: float | None,
-                       n_procs: int = 1, resume: bool = False) -> Any:  # fmt: skip
-    from rich.progress import (
-        BarColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
+                       n_procs: int = 1, resume: bool = False, **kwargs: Any) -> Any:  # fmt: skip
+    """run_case with a live bar: simulated time, parcels, Courant, time per step, ETA."""
+    import time
+
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from lptfoam.run.openfoam import OpenFOAMNotFound
-    from lptfoam.run.runner import CaseHasResults, read_control, run_case
+    from lptfoam.run.runner import CaseHasResults, RunRefused, read_control, run_case
 
-    control = read_control(case_dir)
-    end = float(control.get("endTime", 1.0))
+    try:
+        control = read_control(case_dir)
+    except Exception as err:
+        click.echo(f"{case_dir}: cannot read system/controlDict: {err}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    end = float(control.get("endTime", 1.0)) or 1.0
+    console = _console()
     columns = (
         TextColumn("[bold]{task.description}"),
         BarColumn(),
         TextColumn("t = {task.completed:.4g} / {task.total:.4g} s"),
         TextColumn("{task.fields[info]}"),
         TimeElapsedColumn(),
-        TimeRemainingColumn(),
+        TextColumn("eta {task.fields[eta]}"),
     )
-    with Progress(*columns, transient=False, refresh_per_second=4) as bar:
-        task = bar.add_task(str(control.get("application", "solver")), total=end, info="")
+    last_plain, last_line = [0.0], [""]
+    live = console.is_terminal  # a log file or pipe gets a plain line every 10 s instead
+    with Progress(*columns, console=console, transient=False, refresh_per_second=4,
+                  disable=not live) as bar:  # fmt: skip
+        task = bar.add_task(str(control.get("application", "solver")), total=end, info="",
+                            eta="-:--", visible=False)  # fmt: skip
+
+        def on_event(kind: str, info: dict[str, Any]) -> None:
+            if kind == "note":
+                bar.console.print(f"[yellow]note[/yellow] {info['text']}")
+            elif kind == "step_start":
+                if info.get("solver"):
+                    bar.update(task, description=info["name"], visible=True)
+                else:
+                    bar.console.print(f"running {' '.join(info['command'])}")
+            elif kind == "step_end" and info.get("returncode") != 0:
+                bar.console.print(f"[red]{info['name']} exited {info['returncode']}[/red]")
+            elif kind == "step_end" and not live and last_line[0]:
+                bar.console.print(last_line[0])
+                last_line[0] = ""
 
         def on_step(parser: Any) -> None:
-            info = []
+            info = [f"step {parser.n_steps}"]
             if parser.n_parcels is not None:
                 info.append(f"parcels {parser.n_parcels}")
             if parser.courant_max is not None:
                 info.append(f"Co {parser.courant_max:.3g}")
-            bar.update(task, completed=min(parser.current_time or 0.0, end),
-                       info="  ".join(info))  # fmt: skip
+            tps = getattr(parser, "time_per_step", None)
+            if tps is not None:
+                info.append(f"{tps:.3g} s/step")
+            eta = _fmt_seconds(getattr(parser, "eta", None))
+            t = min(parser.current_time or 0.0, end)
+            bar.update(task, completed=t, info="  ".join(info), eta=eta)
+            if not live:
+                now = time.monotonic()
+                last_line[0] = f"t = {t:.4g} / {end:.4g} s  {'  '.join(info)}  eta {eta}"
+                if now - last_plain[0] > 10:
+                    last_plain[0] = now
+                    bar.console.print(last_line[0])
+                    last_line[0] = ""
 
         try:
             return run_case(
@@ -247,11 +307,13 @@ def _run_with_progress(case_dir: Path, timeout: float | None, stall_timeout: flo
                 alpha_packed=alpha_packed,
                 n_procs=n_procs,
                 resume=resume,
+                on_event=on_event,
+                **kwargs,
             )
         except OpenFOAMNotFound as err:
             click.echo(str(err), err=True)
             sys.exit(EXIT_FAILED)
-        except CaseHasResults as err:
+        except (CaseHasResults, RunRefused) as err:
             click.echo(str(err), err=True)
             sys.exit(EXIT_BAD_INPUT)
         except KeyboardInterrupt:

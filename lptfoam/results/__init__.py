@@ -1,1 +1,58 @@
-"""lptfoam.results"""
+"""Fast numpy readers for OpenFOAM v1912 output (lagrangian clouds, fields, mesh, times).
+
+* :func:`read_cloud` (``<case>/<t>``, ``cloud=``, ``fields=``): ``{name: array}`` with
+  ``positions`` (N, 3) and ``cell`` (N,) int32; decomposed cases are concatenated over
+  ``processor*/`` automatically.  Single files: :func:`read_cloud_field`,
+  :func:`read_positions`, :func:`read_barycentric`; DPMFoam collision records come back as
+  :class:`RaggedField`.
+* :func:`read_internal_field` (``vol*Field`` ``internalField`` / ``::Internal`` ``value``).
+* :func:`read_mesh` -> :class:`Mesh` with ``cell_centres`` / ``cell_volumes`` computed exactly as
+  OpenFOAM's primitiveMesh does.
+* :func:`list_times`, :func:`latest_time`, :func:`list_processor_times`.
+
+ASCII, binary (``arch`` honoured) and gzip-compressed files; malformed, truncated or
+inconsistent files raise :class:`FoamReadError`.  pandas, when installed, speeds up ASCII
+parsing ~2.5x (imported lazily; optional).
+"""
+
+from .fields import read_internal_field
+from .foamfile import FoamReadError, read_header
+from .lagrangian import (
+    RaggedField,
+    list_clouds,
+    read_barycentric,
+    read_cloud,
+    read_cloud_decomposed,
+    read_cloud_field,
+    read_cloud_properties,
+    read_positions,
+)
+from .mesh import Mesh, read_mesh
+from .times import (
+    is_decomposed,
+    latest_time,
+    list_processor_dirs,
+    list_processor_times,
+    list_times,
+)
+
+__all__ = [
+    "FoamReadError",
+    "Mesh",
+    "RaggedField",
+    "is_decomposed",
+    "latest_time",
+    "list_clouds",
+    "list_processor_dirs",
+    "list_processor_times",
+    "list_times",
+    "read_barycentric",
+    "read_cloud",
+    "read_cloud_decomposed",
+    "read_cloud_field",
+    "read_cloud_properties",
+    "read_header",
+    "read_internal_field",
+    "read_mesh",
+    "read_positions",
+]

@@ -9,12 +9,16 @@ timeout                     ``timed_out=True`` or rc 124 (coreutils ``timeout``)
 floating_point_exception    rc 136 / -8, or ``sigFpe::sigHandler`` / MPI "signal 8" in the log
 fatal_error                 a ``FOAM FATAL (IO) ERROR`` block (rc 1 exiting, rc 134 aborting),
                             an OpenFOAM SIGSEGV trace, or any other non-zero rc without a signal
+stiff_collisions            ``stopped="subcycles"``: the runner stopped a solver whose collision
+                            sub-cycles per step passed ``subcycles_stop``
 killed                      ``killed_signal`` or rc -9/137 (any other signal: rc < 0 or > 128)
-nan                         nan/inf printed (FOAM_SIGFPE=false runs finish with rc 0)
+nan                         nan/inf printed (FOAM_SIGFPE=false runs finish with rc 0), or
+                            non-finite values in the written fields/cloud (``written``)
 divergence                  Courant max > ``courant_limit``, or it grew >= 1e3x over the last
                             steps to >= 1 (rc 0 with Courant 4e26 is *not* a success)
 incomplete                  rc None, no ``End``, or the last time short of ``end_time``
-mass_loss                   ``expected_mass`` given and mass in system + escaped mass differs
+mass_loss                   ``expected_mass`` given and mass in system + escaped mass differs,
+                            or the written cloud's mass differs from the log's (``written``)
 over_packed                 ``alpha_packed`` given and max cell volume fraction > alpha_packed
                             + ``packing_margin`` (severity "warning")
 success                     none of the above and rc == 0
@@ -24,6 +28,11 @@ success                     none of the above and rc == 0
 ``tau_p`` (particle response time, s), ``delta_t`` (s), ``integration`` ("Euler"/"analytical"),
 ``subcycles_limit`` (default 100), ``youngs_modulus`` (Pa), ``target_courant`` (default 0.5),
 ``timeout`` (s), ``solver``, ``packing_model``, ``p_solid`` (Pa).
+
+``stopped`` says the runner itself stopped the solver ("divergence", "nan", "subcycles"), so
+the SIGTERM exit code is not read as a kill. ``written`` is what the runner found in the last
+written time: ``{"time", "nonfinite": {file: count}, "cloud_mass", "log_mass", "alpha_p_max"}``.
+A Ctrl-C gives kind ``interrupted`` (made by the runner).
 """
 
 from __future__ import annotations
@@ -46,6 +55,8 @@ KINDS = (
     "stall",
     "timeout",
     "killed",
+    "stiff_collisions",
+    "interrupted",
     "incomplete",
     "mass_loss",
     "over_packed",
@@ -153,11 +164,34 @@ def _co_before_blowup(s: LogSummary, limit: float) -> float | None:
     return max(before) if before else None
 
 
+def _escaped_mass(r: StepRecord) -> float:
+    """Escaped mass, the count that agrees with the parcels actually gone.
+
+    v1912 prints escapes per patch and under "Parcel fate: system"; which of the two is
+    complete depends on the patch type (see StepRecord.escaped_number), and a dense MPPIC bed
+    can show a "system" escape while every injected parcel is still in the cloud. The count
+    equal to parcels added - current parcels is used; otherwise the larger one.
+    """
+    if r.parcels_injected_total is None or r.n_parcels is None:
+        return r.escaped_mass
+    removed = r.parcels_injected_total - r.n_parcels
+    patches = [v for p, d in r.fates.items() if p != "system" for k, v in d.items()
+               if k == "escape"]  # fmt: skip
+    candidates = [
+        (sum(v[0] for v in patches), sum(v[1] for v in patches)),
+        r.fates.get("system", {}).get("escape", (0, 0.0)),
+    ]
+    for n, m in candidates:
+        if n == removed:
+            return float(m)
+    return r.escaped_mass
+
+
 def _mass_balance(r: StepRecord) -> tuple[float, float] | None:
     """(accounted mass = in system + escaped, injected mass from the log) or None."""
     if r.mass_in_system is None:
         return None
-    accounted = r.mass_in_system + r.escaped_mass
+    accounted = r.mass_in_system + _escaped_mass(r)
     return accounted, (r.mass_injected_total if r.mass_injected_total is not None else math.nan)
 
 
@@ -191,7 +225,7 @@ def _evidence(
         "courant_growth": growth,
         "n_parcels": s.records[-1].n_parcels if s.records else None,
         "mass_in_system": last.mass_in_system if last else None,
-        "escaped_mass": last.escaped_mass if last else None,
+        "escaped_mass": _escaped_mass(last) if last else None,
         "mass_injected": last.mass_injected_total if last else None,
         "alpha_max": s.alpha_max,
         "subcycles_max": s.subcycles_max,
@@ -333,6 +367,12 @@ def _packing_hint(s: LogSummary, ctx: dict[str, Any], alpha_packed: float | None
     am = s.alpha_max
     if ap is None or am is None or am <= ap:
         return None
+    if ctx.get("packing_model") == "none":
+        return (
+            f"max cell volume fraction {_fmt(am)} exceeds alphaPacked {_fmt(ap)}: without a"
+            f" packing model nothing stops parcels piling up; use packingModel implicit (dense"
+            f" beds) or explicit, whose particle stress keeps alpha below alphaPacked"
+        )
     return (
         f"max cell volume fraction {_fmt(am)} exceeds alphaPacked {_fmt(ap)}: the packing"
         f" stress does not hold the bed (raise pSolid or beta of the particle stress model, reduce"
@@ -459,10 +499,14 @@ def diagnose(
     context: dict | None = None,
     packing_margin: float = 0.05,
     mass_rtol: float = 1e-6,
+    stopped: str | None = None,
+    written: dict[str, Any] | None = None,
+    subcycles_stop: int | None = None,
 ) -> Diagnosis:
     s = summary
     ctx = dict(context or {})
     rc = returncode
+    wr = dict(written or {})
     ev = _evidence(rc, s, end_time, ctx)
     t_str = f"Time = {_fmt(s.last_time)}" if s.last_time is not None else "before the first step"
     notes: list[str] = []
@@ -495,7 +539,10 @@ def diagnose(
     if stalled or timed_out or rc == 124:
         kind = "stall" if stalled else "timeout"
         what = (
-            "the solver stopped producing output" if stalled else "the run hit its wall-clock limit"
+            "the solver made no progress (no new time step)"
+            + (f" for {_fmt(float(ctx['stall_timeout']))} s" if ctx.get("stall_timeout") else "")
+            if stalled
+            else "the run hit its wall-clock limit"
         )
         msg = f"{what} at {t_str}" + (f" (endTime {_fmt(end_time)})" if end_time else "")
         if s.last_phase:
@@ -534,6 +581,33 @@ def diagnose(
                     " the timeout if it is just slow"
                 )
         return out(kind, msg, "; ".join(causes), "; ".join(sugs))
+
+    # -- collisions too stiff: the runner stopped it -------------------------------------------
+    if stopped == "subcycles":
+        n = s.subcycles_max
+        limit = subcycles_stop or int(ctx.get("subcycles_limit", 100))
+        msg = (
+            f"collisions too stiff: {n} move-collide sub-cycles per time step at {t_str}"
+            f" (lptfoam stops above {limit})"
+        )
+        cause = (
+            "the soft-sphere contact time (which shrinks as youngsModulus^-0.4) is far shorter"
+            f" than delta_t, so every time step is split into {n} collision sub-steps"
+        )
+        rate = ev.get("sim_seconds_per_wall_second")
+        if rate and end_time and s.last_time is not None:
+            need = (end_time - s.last_time) / rate
+            ev["wall_time_needed"] = need
+            cause += f" (~{_fmt(need)} s of wall time to endTime at this rate)"
+        hint = _subcycle_hint(s, {**ctx, "subcycles_limit": 0}) or (
+            "lower youngsModulus (soft-sphere practice: 1e6-1e8 Pa) or delta_t"
+        )
+        return out("stiff_collisions", msg, cause, hint)
+
+    # the runner stopped a diverging solver: its SIGTERM exit code is not a kill
+    if stopped in ("divergence", "nan") and not s.floating_point_exception and s.fatal is None:
+        notes.append(f"lptfoam stopped the solver ({stopped}; exit code {rc})")
+        rc = None
 
     # -- floating point exception ---------------------------------------------------------------
     if rc in (136, -8) or s.floating_point_exception or killed_signal == 8:
@@ -626,6 +700,17 @@ def diagnose(
         )
 
     # -- nan ---------------------------------------------------------------------------------------
+    bad_files = {k: v for k, v in (wr.get("nonfinite") or {}).items() if v}
+    if bad_files and not s.has_nan:
+        ev["nonfinite"] = bad_files
+        listed = ", ".join(f"{k} ({v})" for k, v in list(bad_files.items())[:6])
+        return out(
+            "nan",
+            f"non-finite values (nan/inf) in the results written at t = {wr.get('time')}: "
+            + listed,
+            "the solution became invalid although the solver log looked normal",
+            "; ".join(_blowup_hints(s, ctx, courant_limit)),
+        )
     if s.has_nan:
         t_nan = f"Time = {_fmt(s.first_nan_time)}" if s.first_nan_time is not None else t_str
         msg = f"nan/inf in the solver output from {t_nan}: {s.first_nan_line}"
@@ -687,7 +772,8 @@ def diagnose(
 
     # -- mass balance ------------------------------------------------------------------------------
     if expected_mass is not None and last is not None and last.mass_in_system is not None:
-        accounted = last.mass_in_system + last.escaped_mass
+        escaped = _escaped_mass(last)
+        accounted = last.mass_in_system + escaped
         digits = max(s.mass_digits or 6, 6)  # 6 = OpenFOAM's default writePrecision
         rtol = max(mass_rtol, 10.0 ** -(digits - 1))
         rel = (accounted - expected_mass) / expected_mass if expected_mass else math.inf
@@ -704,7 +790,7 @@ def diagnose(
             inj = last.mass_injected_total
             msg = (
                 f"mass {word}: in system {_fmt(last.mass_in_system)} + escaped"
-                f" {_fmt(last.escaped_mass)} = {_fmt(accounted)} kg vs expected"
+                f" {_fmt(escaped)} = {_fmt(accounted)} kg vs expected"
                 f" {_fmt(expected_mass)} kg (relative {rel:+.2e})"
             )
             if inj is not None and abs(inj - expected_mass) > rtol * abs(expected_mass):
@@ -724,16 +810,40 @@ def diagnose(
                 )
             return out("mass_loss", msg, cause, sug)
 
+    # -- written cloud against the log ------------------------------------------------------
+    cm, lm = wr.get("cloud_mass"), wr.get("log_mass")
+    if cm is not None and lm is not None and lm > 0:
+        rel = (cm - lm) / lm
+        ev.update({"written_cloud_mass": cm, "log_mass_at_write": lm, "written_mass_rel": rel})
+        if abs(rel) > max(1e-4, 10.0 ** -((s.mass_digits or 6) - 1)):
+            return out(
+                "mass_loss",
+                f"the cloud written at t = {wr.get('time')} holds {_fmt(cm)} kg of particles,"
+                f" the solver reported {_fmt(lm)} kg in the system (relative {rel:+.2e})",
+                "parcels were lost or duplicated between the solver and the written files"
+                " (an incomplete write, or reconstructPar of a decomposed cloud)",
+                "rerun the step that wrote the files (reconstructPar -time T); check"
+                " processor*/T/lagrangian",
+            )
+
     # -- packing -------------------------------------------------------------------------------
-    if alpha_packed is not None and s.alpha_max is not None:
+    a_max, a_src = s.alpha_max, "max cell volume fraction"
+    if alpha_packed is not None and a_max is not None:
         ev["alpha_packed"] = alpha_packed
-        if s.alpha_max > alpha_packed + packing_margin:
+        ev["alpha_max"] = a_max
+        if a_max > alpha_packed + packing_margin:
+            hint = _packing_hint(s, ctx, alpha_packed) or (
+                f"{a_src} {_fmt(a_max)} exceeds alphaPacked {_fmt(alpha_packed)}: use MPPICFoam"
+                " with a packing model, or smaller delta_t"
+            )
             return out(
                 "over_packed",
-                f"max cell volume fraction {_fmt(s.alpha_max)} exceeds alphaPacked"
+                f"{a_src} {_fmt(a_max)} exceeds alphaPacked"
                 f" {_fmt(alpha_packed)} (margin {_fmt(packing_margin)})",
-                "the particle stress model does not keep the packing below close packing",
-                _packing_hint(s, ctx, alpha_packed) or "",
+                "the particle stress model does not keep the packing below close packing"
+                if ctx.get("packing_model") != "none"
+                else "no packing model: nothing keeps the parcels from piling up",
+                hint,
                 severity="warning",
             )
 
@@ -742,7 +852,18 @@ def diagnose(
         notes.append(sub)
     if co is not None and co > 1:
         notes.append(f"carrier Courant max {_fmt(co)} > 1")
+    severity = "ok"
+    tau = _tau_hint(s, ctx)
+    if tau and str(ctx.get("integration", "")).lower() == "euler":
+        # v1912's Euler is linearly implicit (dtEff = dt/(1 + dt/tau_p)): stable at any ratio,
+        # but the slip decays by 1/(1 + r) per step instead of exp(-r)
+        r = ev.get("delta_t_over_tau_p") or 0.0
+        notes.append(
+            tau + f" (the run is stable: OpenFOAM's Euler scheme is implicit, but it relaxes the"
+            f" slip velocity by 1/(1+{r:.3g}) per step instead of exp(-{r:.3g}))"
+        )
+        severity = "warning"
     msg = f"finished at {t_str} in {s.n_steps} steps" + (
         f", {ev['n_parcels']} parcels" if ev.get("n_parcels") is not None else ""
     )
-    return out("success", msg, "", "", severity="ok")
+    return out("success", msg, "", "", severity=severity)

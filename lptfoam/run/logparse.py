@@ -38,9 +38,10 @@ from collections import deque
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
+if TYPE_CHECKING:  # numpy is imported by to_columns only: the live parser starts faster
+    import numpy as np
 
 __all__ = [
     "FatalError",
@@ -122,7 +123,9 @@ class StepRecord:
         return sum(v[1] for d in self.fates.values() for k, v in d.items() if k == "stick")
 
     def to_dict(self) -> dict[str, Any]:
-        d = asdict(self)
+        # shallow (asdict deep-copies every value: 10x slower on long runs); all fields are
+        # scalars except fates and injectors, converted here
+        d = {name: getattr(self, name) for name in _STEP_FIELDS}
         d["fates"] = {p: {k: list(v) for k, v in fd.items()} for p, fd in self.fates.items()}
         d["injectors"] = {k: list(v) for k, v in self.injectors.items()}
         return d
@@ -144,6 +147,9 @@ class StepRecord:
                 v = _float(v)
             kw[f.name] = v
         return cls(**kw)
+
+
+_STEP_FIELDS = tuple(f.name for f in fields(StepRecord))
 
 
 @dataclass
@@ -1064,6 +1070,8 @@ def to_columns(records: Iterable[StepRecord]) -> dict[str, np.ndarray]:
     Fates become ``fate:<patch>:<escape|stick>:number`` / ``...:mass`` columns, plus
     ``escaped_mass`` and ``escaped_number`` totals.
     """
+    import numpy as np
+
     recs = list(records)
     n = len(recs)
     cols: dict[str, np.ndarray] = {}
@@ -1113,7 +1121,8 @@ def write_series_json(path: str | os.PathLike[str], summary: LogSummary) -> Path
     path = Path(path)
     data = {"format": SERIES_FORMAT, **_json_safe(summary.to_dict())}
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, allow_nan=False, indent=1))
+    # compact: json's C encoder is only used without indent (5-10x faster on long runs)
+    tmp.write_text(json.dumps(data, allow_nan=False, separators=(",", ":")))
     tmp.replace(path)
     return path
 

@@ -205,7 +205,9 @@ def test_stall_in_cloud_step():
 
 
 def test_mass_loss():
-    text = run([0.1, 0.2], mass=0.9, escape=(3, 0.05), mass_injected=1.0)
+    # consistent counts (100 injected, 3 escaped, 97 left): the escape count that matches the
+    # parcels gone is the one used (v1912 can print a spurious "system" escape)
+    text = run([0.1, 0.2], mass=0.9, escape=(3, 0.05), mass_injected=1.0, n=97)
     r = d(text, expected_mass=1.0)
     assert r.kind == "mass_loss" and "lost" in r.message
     assert r.evidence["accounted_mass"] == pytest.approx(0.95)
@@ -213,8 +215,11 @@ def test_mass_loss():
     assert "without a recorded escape" in r.cause
     assert r.evidence["mass_balance_rel"] == pytest.approx(-0.05)
     # escaped mass counts, stuck parcels stay in the system
-    ok = run([0.1], mass=0.95, escape=(3, 0.05), stick=(4, 0.2))
+    ok = run([0.1], mass=0.95, escape=(3, 0.05), stick=(4, 0.2), n=97)
     assert d(ok, expected_mass=1.0).ok
+    # a "system" escape although no parcel left (seen in a dense MPPIC bed): not a removal
+    spurious = run([0.1], mass=1.0, system_escape=(93, 0.002), mass_injected=1.0)
+    assert d(spurious, expected_mass=1.0).ok
     # injection incomplete: the log's own injected mass differs from the expectation
     r = d(run([0.1], mass=0.5), expected_mass=1.0)
     assert r.kind == "mass_loss" and "injectors introduced 0.5 kg" in r.cause
@@ -267,5 +272,6 @@ def test_every_kind_is_reachable():
         d(run([0.1], end=False)).kind,
         d(run([0.1], mass=0.5), expected_mass=1.0).kind,
         d(run([0.1], alpha=(0.1, 0.9)), alpha_packed=0.6).kind,
+        d(run([0.1], subcycles=5000, end=False), rc=-15, stopped="subcycles").kind,
     }
-    assert kinds == set(KINDS)
+    assert kinds | {"interrupted"} == set(KINDS)  # "interrupted" (Ctrl-C) is the runner's

@@ -268,7 +268,10 @@ def test_parallel_prefixed_fatal(parallel_bad_dict):
     r = parallel_bad_dict
     text = r.text
     assert r.returncode != 0
-    assert "[0] --> FOAM FATAL IO ERROR" in text and "[1] --> FOAM FATAL IO ERROR" in text
+    # both ranks print it; their output interleaves, so a prefix may be glued to another's
+    # ("[1] [0] --> FOAM FATAL IO ERROR")
+    assert "[0] --> FOAM FATAL IO ERROR" in text
+    assert re.search(r"\[1\] (?:\[\d\] )?--> FOAM FATAL IO ERROR", text)
     s = r.summary
     assert s.fatal is not None and s.fatal.rank == 0 and s.fatal_count == 1  # not 2
     assert s.fatal.message.startswith("Unknown patchInteractionModel type x")
