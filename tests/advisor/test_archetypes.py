@@ -29,11 +29,19 @@ def test_eight_distinct_archetypes():
 def test_archetype_plan_runs(title, rel, tmp_path, of_env):
     """Ten solver steps at the advisor's own time step, diagnosed as a success."""
     data = tomllib.loads((ROOT / rel).read_text())
-    dt = advise(parse_scene(data))["time_step"]
+    full = advise(parse_scene(data, base_dir=(ROOT / rel).parent))
+    dt = full["time_step"]
     data["run"]["end_time"] = 10 * dt
     data["run"]["write_interval"] = 5 * dt
-    data.setdefault("model", {})["time_step"] = dt
-    scene = parse_scene(data)
+    # keep the full scene's decisions: a shorter run injects fewer particles, which could
+    # otherwise change the parcel budget arithmetic and with it the model set
+    data.setdefault("model", {}).update({
+        key: full[key] for key in ("solver", "coupling", "collisions", "packing",
+                                   "particles_per_parcel", "integration", "drag")
+        if full[key] != "none"  # 'none' is the solver's default (and refused where moot)
+    })  # fmt: skip
+    data["model"]["time_step"] = dt
+    scene = parse_scene(data, base_dir=(ROOT / rel).parent)
     plan = advise(scene)
     case = write_case(scene, plan, tmp_path / "case")
     result = run_case(case.path, timeout=300)
