@@ -1,0 +1,245 @@
+#!/usr/bin/env python
+"""Benchmarks of lptfoam.sweep: parallel speed-up, Slurm per-task overhead, case generation.
+
+1. ``speedup``: an 8-case sweep (settling column, MPPICFoam, ~5-10 s of solver each) on 2 cores
+   (``lptfoam sweep run -j 2``) against running the same 8 cases one after another: once as a
+   plain in-process loop (``write_case`` + ``run_case`` + ``compute_metrics``, no sweep
+   machinery) and once as ``lptfoam sweep run -j 1``. Target: >= 1.8x against the plain loop.
+2. ``slurm``: the same tiny cases through the Slurm backend and through the local backend, both
+   2 at a time; the per-task overhead is the extra core-time per task,
+   ``(T_slurm - T_local) * 2 / N``, plus the scheduler's latency (submission to first start).
+   Needs a running cluster (``scripts/slurm-localhost.sh start``).
+3. ``generate``: a 1000-case sweep (10 x 10 x 10 grid, one axis a raw OpenFOAM entry): load,
+   expand and check every case (each scene built through parse_scene and advise), then write
+   all 1000 case folders with 2 workers (``lptfoam sweep run --generate-only``). Target: under
+   a minute.
+
+Usage: ``python benchmarks/bench_sweep.py [--only speedup,slurm,generate] [--workdir DIR]``.
+The machine's load average is printed with each figure: other work on the same cores slows
+the parallel runs more than the serial one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import tomllib
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+COLUMN = ROOT / "cases" / "settling-column.toml"
+os.environ.setdefault("WM_PROJECT_DIR", "/usr/share/openfoam")
+
+
+def cpu() -> float:
+    """CPU seconds (user + system) of this process and its waited-for children."""
+    import resource
+
+    me = resource.getrusage(resource.RUSAGE_SELF)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def load() -> str:
+    return " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def sweep_file(path: Path, name: str, end_time: float, budget: int, n: int) -> Path:
+    vfs = [round(0.1 + 0.25 * i / max(n - 1, 1), 4) for i in range(n)]
+    path.write_text(f"""name = "{name}"
+scene = "{COLUMN}"
+[set]
+"run.end_time" = {end_time}
+"run.write_interval" = {end_time}
+"run.parcel_budget" = {budget}
+[axes.vf]
+field = "injection[0].volume_fraction"
+values = {vfs}
+[metrics]
+mass = "mass_final"
+[slurm]
+time = "00:10:00"
+""")
+    return path
+
+
+def cli(*args: str) -> tuple[float, subprocess.CompletedProcess[str]]:
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    t0 = time.perf_counter()
+    p = subprocess.run([sys.executable, "-m", "lptfoam.sweep.cli", *args], env=env,
+                       capture_output=True, text=True)  # fmt: skip
+    dt = time.perf_counter() - t0
+    if p.returncode != 0:
+        raise SystemExit(f"lptfoam sweep {' '.join(args)} failed:\n{p.stdout}\n{p.stderr}")
+    return dt, p
+
+
+def plain_loop(sweep: Path, dest: Path) -> float:
+    """The cases one after another in one process: no workers, no store, no status files."""
+    from lptfoam.advisor.advise import advise
+    from lptfoam.case.writer import write_case
+    from lptfoam.report.metrics import compute_metrics
+    from lptfoam.results.case_results import load_results
+    from lptfoam.run.runner import run_case
+    from lptfoam.scene import parse_scene
+
+    spec = tomllib.loads(sweep.read_text())
+    base = tomllib.loads(COLUMN.read_text())
+    base["run"].update(end_time=spec["set"]["run.end_time"],
+                       write_interval=spec["set"]["run.write_interval"],
+                       parcel_budget=spec["set"]["run.parcel_budget"])  # fmt: skip
+    t0 = time.perf_counter()
+    for i, vf in enumerate(spec["axes"]["vf"]["values"]):
+        base["injection"][0]["volume_fraction"] = vf
+        scene = parse_scene(base)
+        plan = advise(scene)
+        case = write_case(scene, plan, dest / f"c{i}", force=True)
+        result = run_case(case.path)
+        assert result.ok, result.diagnosis
+        compute_metrics(load_results(case.path))
+    return time.perf_counter() - t0
+
+
+def bench_speedup(work: Path, repeat: int = 1) -> dict[str, float]:
+    """Best of ``repeat`` alternating rounds (other work on the machine comes and goes)."""
+    sweep = sweep_file(work / "speedup.toml", "bench-speedup", 0.25, 3000, 8)
+    l0 = load()
+    loops, seqs, pars = [], [], []
+    for k in range(repeat):
+        for d in ("loop", "seq", "par"):
+            shutil.rmtree(work / d, ignore_errors=True)
+        order = ("loop", "par", "seq") if k % 2 == 0 else ("par", "seq", "loop")
+        for what in order:
+            if what == "loop":
+                loops.append(plain_loop(sweep, work / "loop"))
+            elif what == "seq":
+                seqs.append(cli("run", str(sweep), "-o", str(work / "seq"), "-j", "1", "-q")[0])
+            else:
+                pars.append(cli("run", str(sweep), "-o", str(work / "par"), "-j", "2", "-q")[0])
+    t_loop, t_seq, t_par = min(loops), min(seqs), min(pars)
+    from lptfoam.sweep.store import Store
+
+    with Store(work / "par" / "results.sqlite") as s:
+        rows = s.rows()
+    busy = sum(r["finished"] - r["started"] for r in rows)
+    out = {"cases": 8, "repeat": repeat, "plain_loop_s": t_loop, "sweep_j1_s": t_seq,
+           "sweep_j2_s": t_par, "speedup_vs_loop": t_loop / t_par,
+           "speedup_vs_j1": t_seq / t_par, "concurrency_j2": busy / pars[-1],
+           "all_loop_s": loops, "all_j1_s": seqs, "all_j2_s": pars, "load_before": l0,
+           "load_after": load()}  # fmt: skip
+    print(
+        f"speed-up, 8 cases on 2 cores (best of {repeat}): plain loop {t_loop:.1f} s, "
+        f"sweep -j 1 {t_seq:.1f} s, sweep -j 2 {t_par:.1f} s -> {out['speedup_vs_loop']:.2f}x "
+        f"vs the loop, {out['speedup_vs_j1']:.2f}x vs -j 1 (target >= 1.8x); "
+        f"{out['concurrency_j2']:.2f} cases running on average; load {l0} -> {load()}"
+    )
+    return out
+
+
+def bench_slurm(work: Path, n: int = 8) -> dict[str, float]:
+    if shutil.which("sbatch") is None:
+        print("slurm: sbatch not found (start a cluster: scripts/slurm-localhost.sh start)")
+        return {}
+    sweep = sweep_file(work / "slurm.toml", "bench-slurm", 0.005, 200, n)
+    l0 = load()
+    t_local, _ = cli("run", str(sweep), "-o", str(work / "slurm-local"), "-j", "2", "-q")
+    t_slurm, _ = cli("run", str(sweep), "-o", str(work / "slurm-slurm"), "--backend", "slurm",
+                     "--throttle", "2", "--poll", "0.25", "-q")  # fmt: skip
+    from lptfoam.sweep.store import Store
+
+    with Store(work / "slurm-slurm" / "results.sqlite") as s:
+        rows = s.rows()
+        job = s.jobs(active_only=False)[0]
+    first_start = min(r["started"] for r in rows)
+    inside = sum(r["finished"] - r["started"] for r in rows) / len(rows)
+    per_task = (t_slurm - t_local) * 2 / n
+    latency = first_start - job["submitted"]
+    out = {"tasks": n, "local_j2_s": t_local, "slurm_s": t_slurm,
+           "overhead_per_task_s": per_task, "submit_to_first_start_s": latency,
+           "task_time_inside_s": inside, "load_before": l0, "load_after": load()}  # fmt: skip
+    print(
+        f"slurm, {n} tiny tasks 2 at a time: local {t_local:.1f} s, slurm {t_slurm:.1f} s -> "
+        f"{per_task:.2f} s of extra core-time per task; submission to first start "
+        f"{out['submit_to_first_start_s']:.2f} s; {inside:.2f} s inside each task "
+        f"(load {l0} -> {load()})"
+    )
+    return out
+
+
+def bench_generate(work: Path) -> dict[str, float]:
+    from lptfoam.sweep.sweepdir import generate, prepare
+
+    path = work / "gen.toml"
+    path.write_text(f"""name = "bench-generate"
+scene = "{COLUMN}"
+[set]
+"run.end_time" = 0.01
+"run.write_interval" = 0.01
+"run.parcel_budget" = 200
+[axes.vf]
+field = "injection[0].volume_fraction"
+linspace = [0.1, 0.4, 10]
+[axes.d]
+field = "particles.diameter"
+logspace = [1e-4, 1e-3, 10]
+[axes.co]
+field = "foam:constant/kinematicCloudProperties:solution/maxCo"
+linspace = [0.1, 0.5, 10]
+""")
+    l0 = load()
+    cpu0 = cpu()
+    t0 = time.perf_counter()
+    _, sd = prepare(path, work / "gen")
+    t_check = time.perf_counter() - t0
+    cases = sd.cases()
+    t1 = time.perf_counter()
+    res = generate(sd, cases, workers=2)
+    t_write = time.perf_counter() - t1
+    assert res["written"] == len(cases) and not res["failed"], res
+    n_dirs = sum(1 for _ in sd.cases_dir.iterdir())
+    used = cpu() - cpu0
+    out = {"cases": len(cases), "check_s": t_check, "write_2_workers_s": t_write,
+           "total_s": t_check + t_write, "cpu_s": used, "folders": n_dirs,
+           "load_before": l0, "load_after": load()}  # fmt: skip
+    print(
+        f"generate {len(cases)} cases: load+expand+check {t_check:.1f} s, write (2 workers) "
+        f"{t_write:.1f} s, total {out['total_s']:.1f} s (target < 60 s); {used:.1f} CPU-s "
+        f"in all, i.e. {used / 2:.1f} s on 2 idle cores (load {l0} -> {load()})"
+    )
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--only", default="speedup,slurm,generate")
+    ap.add_argument("--workdir", default=None, help="keep the sweeps here (default: a temp dir)")
+    ap.add_argument("--repeat", type=int, default=1, help="speedup: best of N rounds")
+    args = ap.parse_args()
+    work = Path(args.workdir or tempfile.mkdtemp(prefix="lptfoam-bench-sweep-"))
+    work.mkdir(parents=True, exist_ok=True)
+    results = {}
+    try:
+        for name in args.only.split(","):
+            if name == "speedup":
+                results[name] = bench_speedup(work, args.repeat)
+            else:
+                results[name] = {"slurm": bench_slurm, "generate": bench_generate}[name](work)
+    finally:
+        if args.workdir is None:
+            shutil.rmtree(work, ignore_errors=True)
+    print(json.dumps(results, indent=2))
+    sp = results.get("speedup")
+    gen = results.get("generate")
+    ok = (not sp or sp["speedup_vs_loop"] >= 1.8) and (not gen or gen["total_s"] < 60)
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,319 @@
+"""The sweep folder: manifest, store, case folders, status files, locks.
+
+::
+
+    DIR/sweep.toml          copy of the sweep file as last run
+    DIR/sweep.json          the manifest: base scene and every case (the tasks read only this)
+    DIR/results.sqlite      the results store (WAL: also -wal and -shm files)
+    DIR/cases/CASE_ID/      one OpenFOAM case each, with status.json and metrics.json
+    DIR/logs/CASE_ID.log    output of each local task
+    DIR/slurm/              sbatch scripts and array-task output
+
+Each ``status.json`` holds the whole result of its case, so the store can always be rebuilt
+from the case folders (:func:`collect`).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import json
+import os
+import tempfile
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import IO, Any
+
+from lptfoam.sweep.cases import CaseSpec, build_cases, check_cases
+from lptfoam.sweep.spec import Sweep, SweepError, load_sweep
+from lptfoam.sweep.store import FINAL, Store
+
+STATUS_FILE = "status.json"
+MANIFEST = "sweep.json"
+MANIFEST_VERSION = 1
+
+
+class SweepBusy(RuntimeError):
+    """Another orchestrator holds the sweep (or a task holds the case)."""
+
+
+def write_json_atomic(path: Path, data: Any) -> None:
+    """Write JSON so that readers see the old file or the new one, never a part of one."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as f:
+            json.dump(data, f, indent=2, default=str)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def read_json(path: Path) -> dict[str, Any] | None:
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+class SweepDir:
+    def __init__(self, root: str | Path):
+        root = Path(root)
+        if root.name == "results.sqlite" or root.name == MANIFEST:
+            root = root.parent
+        self.root = root.resolve()
+
+    @property
+    def manifest_path(self) -> Path:
+        return self.root / MANIFEST
+
+    @property
+    def store_path(self) -> Path:
+        return self.root / "results.sqlite"
+
+    @property
+    def cases_dir(self) -> Path:
+        return self.root / "cases"
+
+    @property
+    def logs_dir(self) -> Path:
+        return self.root / "logs"
+
+    @property
+    def slurm_dir(self) -> Path:
+        return self.root / "slurm"
+
+    def case_path(self, case_id: str) -> Path:
+        return self.cases_dir / case_id
+
+    def status_path(self, case_id: str) -> Path:
+        return self.case_path(case_id) / STATUS_FILE
+
+    def exists(self) -> bool:
+        return self.manifest_path.is_file()
+
+    def manifest(self) -> dict[str, Any]:
+        m = read_json(self.manifest_path)
+        if m is None:
+            raise FileNotFoundError(
+                f"{self.root}: no {MANIFEST} (not a sweep folder; run "
+                "`lptfoam sweep run SWEEP_FILE -o DIR` first)"
+            )
+        return m
+
+    def cases(self, manifest: dict[str, Any] | None = None) -> list[CaseSpec]:
+        m = manifest or self.manifest()
+        return [CaseSpec.from_dict(c) for c in m["cases"]]
+
+    def store(self) -> Store:
+        return Store(self.store_path)
+
+    def read_status(self, case_id: str) -> dict[str, Any] | None:
+        return read_json(self.status_path(case_id))
+
+    # ------------------------------------------------------------------ locks
+    @contextlib.contextmanager
+    def orchestrator_lock(self) -> Iterator[None]:
+        """Only one orchestrator per sweep folder (released by the kernel if it dies)."""
+        self.root.mkdir(parents=True, exist_ok=True)
+        f = open(self.root / ".orchestrator.lock", "a+")  # noqa: SIM115
+        try:
+            try:
+                fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                f.seek(0)
+                who = f.read().strip() or "another process"
+                raise SweepBusy(
+                    f"{self.root} is being run by {who}; wait for it or stop it"
+                ) from None
+            f.seek(0)
+            f.truncate()
+            f.write(f"pid {os.getpid()} on {os.uname().nodename}")
+            f.flush()
+            yield
+        finally:
+            f.close()
+
+    def case_lock_path(self, case_id: str) -> Path:
+        return self.root / ".locks" / f"{case_id}.lock"
+
+    def try_case_lock(self, case_id: str) -> IO[str] | None:
+        """Take the case's lock (held while a task works on it); None if someone holds it."""
+        path = self.case_lock_path(case_id)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        f = open(path, "a+")  # noqa: SIM115
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            f.close()
+            return None
+        return f
+
+    def case_locked(self, case_id: str) -> bool:
+        f = self.try_case_lock(case_id)
+        if f is None:
+            return True
+        f.close()
+        return False
+
+
+def prepare(sweep_file: str | Path, out: str | Path | None = None) -> tuple[Sweep, SweepDir]:
+    """Check the sweep and every case, then write (or update) the manifest and the store.
+
+    Nothing is written if any case is invalid (:class:`SweepError`).
+    """
+    sweep = load_sweep(sweep_file)
+    cases = build_cases(sweep)
+    check_cases(sweep, cases, workers=os.cpu_count() or 1)
+    sd = SweepDir(out if out is not None else Path("runs") / sweep.name)
+    digest = sweep.digest()
+    old = read_json(sd.manifest_path)
+    if old is not None and old.get("name") not in (None, sweep.name):
+        raise SweepError(
+            str(sweep_file),
+            [
+                (
+                    "name",
+                    f"{sd.root} holds sweep {old.get('name')!r}, "
+                    f"not {sweep.name!r}; use another -o",
+                )
+            ],
+        )
+    sd.root.mkdir(parents=True, exist_ok=True)
+    if old is None or old.get("digest") != digest:
+        if old is not None:
+            with sd.store() as store:
+                reconcile_slurm_quietly(sd, store)
+                busy = [
+                    r["case_id"]
+                    for r in store.rows()
+                    if r["status"] == "queued"
+                    or (r["status"] == "running" and r["backend"] == "slurm")
+                ]
+            if busy:
+                raise SweepError(
+                    str(sweep_file),
+                    [
+                        (
+                            "(sweep)",
+                            f"the sweep file changed while "
+                            f"{len(busy)} case(s) are queued or running on Slurm; wait for them or "
+                            "cancel them (scancel) first",
+                        )
+                    ],
+                )
+        manifest = {
+            "version": MANIFEST_VERSION,
+            "name": sweep.name,
+            "digest": digest,
+            "written": time.time(),
+            "spec": sweep.spec_dict(),
+            "base": sweep.base,
+            "cases": [c.to_dict() for c in cases],
+        }
+        write_json_atomic(sd.manifest_path, manifest)
+        (sd.root / "sweep.toml").write_text(sweep.text)
+    with sd.store() as store:
+        store.sync_cases(cases, sd.case_path)
+        store.set_meta("name", sweep.name)
+        store.set_meta("digest", digest)
+    return sweep, sd
+
+
+def _write_chunk(args: tuple[str, list[dict[str, Any]]]) -> list[tuple[str, str]]:
+    from lptfoam.sweep.cases import GenerationError, write_variant
+
+    root, chunk = args
+    sd = SweepDir(root)
+    manifest = sd.manifest()
+    failed = []
+    for d in chunk:
+        case = CaseSpec.from_dict(d)
+        try:
+            write_variant(manifest["base"], case, sd.case_path(case.case_id), manifest["name"])
+        except GenerationError as exc:
+            failed.append((case.case_id, str(exc)))
+    return failed
+
+
+def generate(sd: SweepDir, cases: list[CaseSpec], workers: int = 1) -> dict[str, Any]:
+    """Write the case folders ahead of running them (skipping fresh ones), in parallel.
+
+    Returns ``{"written": n, "skipped": n, "failed": [(case_id, why), ...]}``.
+    """
+    from lptfoam.sweep.cases import is_fresh
+
+    with sd.store() as store:
+        done = {r["case_id"] for r in store.rows() if r["status"] != "pending"}
+    todo = [c for c in cases if c.case_id not in done and not is_fresh(sd.case_path(c.case_id), c)]
+    workers = max(1, min(workers, len(todo)))
+    chunks = [[c.to_dict() for c in todo[k::workers]] for k in range(workers)]
+    failed: list[tuple[str, str]] = []
+    if workers == 1:
+        failed = _write_chunk((str(sd.root), chunks[0])) if todo else []
+    else:
+        import concurrent.futures as cf
+        import multiprocessing as mp
+
+        ctx = mp.get_context("spawn")
+        with cf.ProcessPoolExecutor(workers, mp_context=ctx) as pool:
+            for part in pool.map(_write_chunk, [(str(sd.root), ch) for ch in chunks]):
+                failed += part
+    return {"written": len(todo) - len(failed), "skipped": len(cases) - len(todo), "failed": failed}
+
+
+def remove_stale_staging(sd: SweepDir) -> int:
+    """Remove half-written case folders (``cases/.CASE_ID.*.gen``) no live task is writing."""
+    import shutil
+
+    n = 0
+    if not sd.cases_dir.is_dir():
+        return 0
+    for p in sd.cases_dir.glob(".*.gen"):
+        case_id = p.name[1:].rsplit(".", 2)[0]
+        if p.is_dir() and not sd.case_locked(case_id):
+            shutil.rmtree(p, ignore_errors=True)
+            n += 1
+    return n
+
+
+def reconcile_slurm_quietly(sd: SweepDir, store: Store) -> None:
+    if store.jobs():
+        from lptfoam.sweep.slurm import reconcile
+
+        with contextlib.suppress(Exception):
+            reconcile(sd, store)
+
+
+def collect(sd: SweepDir, store: Store | None = None) -> dict[str, int]:
+    """Ingest every case folder's status.json into the store (creating it if missing).
+
+    Returns how many records were read and how many changed the store.
+    """
+    own = store is None
+    store = store or sd.store()
+    try:
+        if sd.exists():
+            store.sync_cases(sd.cases(), sd.case_path)
+        read = changed = 0
+        if sd.cases_dir.is_dir():
+            for d in sorted(sd.cases_dir.iterdir()):
+                rec = read_json(d / STATUS_FILE)
+                if rec is None or "case_id" not in rec:
+                    continue
+                read += 1
+                if store.apply(rec):
+                    changed += 1
+        return {"read": read, "changed": changed}
+    finally:
+        if own:
+            store.close()
+
+
+def is_final(record: dict[str, Any] | None) -> bool:
+    return record is not None and record.get("status") in FINAL
