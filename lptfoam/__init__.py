@@ -1,3 +1,3 @@
-"""lptfoam: turn a particle-laden flow scene into a real OpenFOAM Lagrangian case, run it, report it."""
+"""lptfoam: a particle-laden flow scene -> a real OpenFOAM Lagrangian case -> run -> report."""
 
 __version__ = "0.1.0"
