@@ -123,7 +123,10 @@ class Patch(_Strict):
     kind: Literal["wall", "inlet", "outlet", "symmetry", "empty"] = Field(
         description="boundary kind"
     )
-    velocity: Vec3 | None = Field(None, description="inlet fluid velocity [m/s] (inlets only)")
+    velocity: Vec3 | None = Field(
+        None, description="inlet superficial fluid velocity [m/s] (inlets only; DPMFoam/MPPICFoam "
+        "carriers enter at velocity / alpha_c)"
+    )
     particles: Literal["rebound", "stick", "escape"] | None = Field(
         None, description="what a parcel does on hitting the patch (default by kind)"
     )

@@ -1,0 +1,12 @@
+"""``lptfoam verify``: built-in verification cases run through the real OpenFOAM solvers.
+
+:mod:`~lptfoam.verify.cases` (the cases and their references, anchors.md section 3),
+:mod:`~lptfoam.verify.compare` (the advisor's plan against an everything-on plan),
+:mod:`~lptfoam.verify.core` (rows, convergence studies, case set-up, log reading),
+:mod:`~lptfoam.verify.report` (table, plots, docs/verification.md) and
+:mod:`~lptfoam.verify.cli` (the click command).
+"""
+
+from lptfoam.verify.core import Outcome, Row, Study, StudyPoint
+
+__all__ = ["Outcome", "Row", "Study", "StudyPoint"]
