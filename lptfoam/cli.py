@@ -42,7 +42,41 @@ def _advise_or_exit(scene: Any) -> Any:
         sys.exit(EXIT_BAD_INPUT)
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+class _LazyGroup(click.Group):
+    """Commands living beside their packages are imported only when invoked (fast --help)."""
+
+    lazy: dict[str, tuple[str, str]] = {
+        "models": ("lptfoam.models.cli:models", "List every sub-model type lptfoam writes."),
+        "sweep": ("lptfoam.sweep.cli:sweep", "Parameter sweeps, local or as Slurm job arrays."),
+        "verify": ("lptfoam.verify.cli:verify", "Verification cases through the real solvers."),
+    }
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted({*super().list_commands(ctx), *self.lazy})
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
+        if name in self.lazy:
+            import importlib
+
+            module, attr = self.lazy[name][0].split(":")
+            return getattr(importlib.import_module(module), attr)
+        return super().get_command(ctx, name)
+
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        rows = []
+        for name in self.list_commands(ctx):
+            if name in self.lazy:
+                rows.append((name, self.lazy[name][1]))
+            else:
+                cmd = super().get_command(ctx, name)
+                if cmd is not None and not cmd.hidden:
+                    rows.append((name, cmd.get_short_help_str(formatter.width - 6 - len(name))))
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
+
+
+@click.group(cls=_LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="lptfoam")
 def main() -> None:
     """Turn a particle-laden flow scene into a real OpenFOAM case, run it, report it."""
@@ -179,6 +213,8 @@ def run(target: str, out: str | None, force: bool, timeout: float | None,
             if not (case_dir / "system" / "controlDict").exists():
                 click.echo(f"--resume: {out} holds no case to resume", err=True)
                 sys.exit(EXIT_BAD_INPUT)
+            if timeout is None:
+                timeout = _load_scene_or_exit(target).run.timeout
         else:
             sc, plan, case = _generate(target, out, force, n_procs)
             case_dir = case.path
@@ -221,20 +257,19 @@ def run(target: str, out: str | None, force: bool, timeout: float | None,
     sys.exit(EXIT_FAILED if failed else 0)
 
 
-def _fmt_seconds(s: float | None) -> str:
-    if s is None or s != s:
-        return "-:--"
-    s = int(round(s))
-    h, rest = divmod(s, 3600)
-    m, sec = divmod(rest, 60)
-    return f"{h}:{m:02d}:{sec:02d}" if h else f"{m}:{sec:02d}"
-
-
 def _run_with_progress(case_dir: Path, timeout: float | None, stall_timeout: float,
                        context: dict[str, Any], alpha_packed: float | None,
                        n_procs: int = 1, resume: bool = False, **kwargs: Any) -> Any:  # fmt: skip
     """run_case with a live bar: simulated time, parcels, Courant, time per step, ETA."""
     import time
+
+    def _fmt_seconds(s: float | None) -> str:
+        if s is None or s != s:
+            return "-:--"
+        s = int(round(s))
+        h, rest = divmod(s, 3600)
+        m, sec = divmod(rest, 60)
+        return f"{h}:{m:02d}:{sec:02d}" if h else f"{m}:{sec:02d}"
 
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -328,12 +363,40 @@ def _run_with_progress(case_dir: Path, timeout: float | None, stall_timeout: flo
 @main.command()
 @click.argument("case", type=click.Path(exists=True, file_okay=False))
 @click.option("-o", "--output", "out", type=click.Path(), help="Folder for report.html.")
-def report(case: str, out: str | None) -> None:
+@click.option("--times", default=None, help="Comma-separated times of the 3-D cloud pictures.")
+@click.option("--no-pyvista", is_flag=True, help="Draw the 3-D pictures with matplotlib only.")
+def report(case: str, out: str | None, times: str | None, no_pyvista: bool) -> None:
     """Write report.html and metrics.json for CASE (any case with a kinematic cloud)."""
     from lptfoam.report.html import write_report
 
-    path = write_report(case, out)
+    try:
+        picks = [float(t) for t in times.split(",")] if times else None
+    except ValueError:
+        click.echo(f"--times: expected comma-separated numbers, got {times!r}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    path = write_report(case, out, times=picks, pyvista=not no_pyvista)
     click.echo(f"report: {path}")
+
+
+@main.command()
+@click.argument("case", type=click.Path(exists=True, file_okay=False))
+@click.option("--vtk/--no-vtk", default=True, show_default=True, help="Run foamToVTK.")
+@click.option("--latest", is_flag=True, help="Only the latest time.")
+def export(case: str, vtk: bool, latest: bool) -> None:
+    """ParaView-ready output of CASE: a .foam opener and VTK (clouds included)."""
+    from lptfoam.report.export import ExportError, export_case
+
+    try:
+        out = export_case(case, vtk=vtk, latest=latest)
+    except FileNotFoundError as err:
+        click.echo(str(err), err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    except ExportError as err:
+        click.echo(str(err), err=True)
+        sys.exit(EXIT_FAILED)
+    click.echo(f"ParaView: {out.foam_file}")
+    for series in out.series:
+        click.echo(f"VTK series: {series}")
 
 
 if __name__ == "__main__":
