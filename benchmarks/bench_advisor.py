@@ -3,8 +3,10 @@
 Same dilute scene (cases/aerosol-duct.toml: 20 um aerosol at volume fraction 1e-7), two plans:
 
 * advisor: one-way, icoUncoupledKinematicParcelFoam, sphereDrag + gravity, ~9 particles/parcel;
-* everything on: two-way DPMFoam with soft-sphere pairCollision, one particle per parcel,
-  WenYuDrag + gravity + pressureGradient + virtualMass + Saffman-Mei lift.
+* everything on: two-way DPMFoam, one particle per parcel, WenYuDrag + gravity +
+  pressureGradient + virtualMass + Saffman-Mei lift. (Soft-sphere collisions on top would need
+  ~56 000 collision sub-cycles per step for these 20 um particles, which the runner refuses as
+  exploding; so the measured ratio is a lower bound of "everything on".)
 
 Both run side by side (alternating, several repetitions) on this machine; the script prints the
 wall times (min/median), their ratio and the difference in the results that matter for the
@@ -42,7 +44,6 @@ def plans(end_time: float):
     data["model"] = {
         "solver": "DPMFoam",
         "coupling": "two-way",
-        "collisions": "pairCollision",
         "drag": "WenYuDrag",
         "particles_per_parcel": 1.0,
         "time_step": cheap["time_step"],
