@@ -12,7 +12,6 @@ import difflib
 import functools
 import math
 import re
-import tomllib
 import types
 import typing
 from pathlib import Path
@@ -57,6 +56,7 @@ from lptfoam.models.injection import (
     PatchInjection,
 )
 from lptfoam.models.mppic import CorrectionLimiting, ParticleStress, TimeScale
+from lptfoam.tomlio import read_toml
 
 __all__ = [  # the schema, including the catalogue classes it is built from
     "BinnedSize", "Box", "CellZoneInjection", "ConeInjection", "ConeNozzleInjection", "Cylinder",
@@ -124,8 +124,9 @@ class Patch(_Strict):
         description="boundary kind"
     )
     velocity: Vec3 | None = Field(
-        None, description="inlet superficial fluid velocity [m/s] (inlets only; DPMFoam/MPPICFoam "
-        "carriers enter at velocity / alpha_c)"
+        None,
+        description="inlet superficial fluid velocity [m/s] (inlets only; DPMFoam/MPPICFoam "
+        "carriers enter at velocity / alpha_c)",
     )
     particles: Literal["rebound", "stick", "escape"] | None = Field(
         None, description="what a parcel does on hitting the patch (default by kind)"
@@ -1191,12 +1192,5 @@ def parse_scene(
 def load_scene(path: str | Path) -> Scene:
     """Read and validate a TOML scene file."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise SceneError(str(path), [("(file)", f"cannot read: {exc.strerror}")]) from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SceneError(str(path), [("(TOML)", str(exc))]) from None
+    _, data = read_toml(path, SceneError)
     return parse_scene(data, str(path), base_dir=path.resolve().parent)

@@ -156,29 +156,19 @@ def _fields(scene: Scene, solver: str, turb: dict[str, Any]) -> list[dict[str, A
             nut_patches.append(
                 {"name": p.name, "type": "nutkWallFunction", "entries": [("value", 0, True)]}
             )
-        elif p.kind == "inlet" and not ico:
-            # the scene's inlet velocity is superficial: the carrier enters at U / alpha_c,
-            # as in OpenFOAM's Goldschmidt tutorial (a dense bed at the inlet would otherwise
-            # let in only alpha_c U)
-            u_patches.append({
-                "name": p.name, "type": "interstitialInletVelocity",
-                "entries": [("inletVelocity", p.velocity, True), ("alpha", f"alpha.{ph}", False),
-                            ("value", p.velocity, True)],
-            })  # fmt: skip
-            p_patches.append(
-                {"name": p.name, "type": "fixedFluxPressure", "entries": [("value", 0, True)]}
-            )
-            for f, lst in turb_patches.items():
-                lst.append(
-                    {"name": p.name, "type": "fixedValue", "entries": [("value", tv[f], True)]}
-                )
-            nut_patches.append(
-                {"name": p.name, "type": "calculated", "entries": [("value", 0, True)]}
-            )
         elif p.kind == "inlet":
-            u_patches.append(
-                {"name": p.name, "type": "fixedValue", "entries": [("value", p.velocity, True)]}
-            )
+            if ico:
+                u_patches.append({"name": p.name, "type": "fixedValue",
+                                  "entries": [("value", p.velocity, True)]})  # fmt: skip
+            else:
+                # the scene's inlet velocity is superficial: the carrier enters at U / alpha_c,
+                # as in OpenFOAM's Goldschmidt tutorial (a dense bed at the inlet would
+                # otherwise let in only alpha_c U)
+                u_patches.append({
+                    "name": p.name, "type": "interstitialInletVelocity",
+                    "entries": [("inletVelocity", p.velocity, True),
+                                ("alpha", f"alpha.{ph}", False), ("value", p.velocity, True)],
+                })  # fmt: skip
             p_patches.append(
                 {"name": p.name, "type": "fixedFluxPressure", "entries": [("value", 0, True)]}
             )

@@ -20,6 +20,7 @@ from typing import Any, Literal
 
 from lptfoam.sweep import expr as E
 from lptfoam.sweep.paths import Part, PathError, format_path, parse_path
+from lptfoam.tomlio import read_toml
 
 NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 SWEEP_NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
@@ -351,14 +352,7 @@ class _Checker:
 def load_sweep(path: str | Path) -> Sweep:
     """Read and check a sweep file; raises :class:`SweepError` listing every problem."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise SweepError(str(path), [("(file)", f"cannot read: {exc.strerror}")]) from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SweepError(str(path), [("(TOML)", str(exc))]) from None
+    text, data = read_toml(path, SweepError)
     return parse_sweep(data, str(path), text=text, base_dir=path.parent)
 
 
