@@ -827,24 +827,42 @@ def diagnose(
             )
 
     # -- packing -------------------------------------------------------------------------------
+    # a failure when the run ends above the limit and the packing was not being relieved: an
+    # initial fill whose random parcels exceed alphaPacked in a few cells and that the packing
+    # model brings down, or a transient peak, only gets a note
+    series = [
+        r.alpha_max for r in s.records if r.alpha_max is not None and math.isfinite(r.alpha_max)
+    ]
     a_max, a_src = s.alpha_max, "max cell volume fraction"
-    if alpha_packed is not None and a_max is not None:
+    if alpha_packed is not None and a_max is not None and series:
         ev["alpha_packed"] = alpha_packed
         ev["alpha_max"] = a_max
-        if a_max > alpha_packed + packing_margin:
+        ev["alpha_max_first"], ev["alpha_max_last"] = series[0], series[-1]
+        limit = alpha_packed + packing_margin
+        first, last = series[0], series[-1]
+        if last > limit and (last >= first or first <= limit):
             hint = _packing_hint(s, ctx, alpha_packed) or (
                 f"{a_src} {_fmt(a_max)} exceeds alphaPacked {_fmt(alpha_packed)}: use MPPICFoam"
                 " with a packing model, or smaller delta_t"
             )
             return out(
                 "over_packed",
-                f"{a_src} {_fmt(a_max)} exceeds alphaPacked"
+                f"{a_src} {_fmt(last)} at the end (peak {_fmt(a_max)}) exceeds alphaPacked"
                 f" {_fmt(alpha_packed)} (margin {_fmt(packing_margin)})",
                 "the particle stress model does not keep the packing below close packing"
                 if ctx.get("packing_model") != "none"
                 else "no packing model: nothing keeps the parcels from piling up",
                 hint,
                 severity="warning",
+            )
+        if a_max > limit:
+            notes.append(
+                f"{a_src} reached {_fmt(a_max)} > alphaPacked {_fmt(alpha_packed)} + "
+                f"{_fmt(packing_margin)} ({_fmt(first)} at the first step, {_fmt(last)} at the"
+                " last): being relieved by the packing model"
+                if last < first
+                else f"{a_src} peaked at {_fmt(a_max)} > alphaPacked {_fmt(alpha_packed)} and"
+                f" ended at {_fmt(last)}"
             )
 
     # -- success -----------------------------------------------------------------------------

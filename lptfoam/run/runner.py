@@ -187,28 +187,38 @@ def read_control(case: Path) -> dict[str, Any]:
 
 
 class LiveParser(LogParser):
-    """A :class:`LogParser` that also knows the wall clock of each step and the end time."""
+    """A :class:`LogParser` that also knows the wall clock of each step and the end time.
 
-    def __init__(self, end_time: float | None = None) -> None:
+    Rates are taken over the steps of the last ``window`` wall seconds (the log is read in
+    batches, so a few steps are needed for a steady figure).
+    """
+
+    def __init__(self, end_time: float | None = None, window: float = 20.0) -> None:
         super().__init__()
         self.end_time = end_time
+        self.window = window
         self.started = time.monotonic()
-        self._walls: deque[tuple[float, float]] = deque(maxlen=50)  # (wall, simulated time)
+        self._walls: deque[tuple[float, float]] = deque(maxlen=5000)  # (wall, simulated time)
 
     def feed(self, line: str):  # type: ignore[override]
         rec = super().feed(line)
         if rec is not None:
-            self._walls.append((time.monotonic(), rec.time))
+            now = time.monotonic()
+            w = self._walls
+            w.append((now, rec.time))
+            # drop steps older than the window, keeping two wall-clock instants at least
+            while len(w) > 2 and w[1][0] < now - self.window and w[1][0] > w[0][0]:
+                w.popleft()
         return rec
 
     @property
     def time_per_step(self) -> float | None:
         """Wall seconds per time step over the recent steps."""
         w = self._walls
-        if len(w) >= 2:
+        if len(w) >= 2 and w[-1][0] > w[0][0]:
             return (w[-1][0] - w[0][0]) / (len(w) - 1)
-        if len(w) == 1:
-            return w[0][0] - self.started
+        if w:
+            return w[-1][0] - self.started
         return None
 
     @property
@@ -561,7 +571,7 @@ def cloud_names(case: Path) -> list[str]:
 
 
 def case_context(case: str | Path) -> dict[str, Any]:
-    """Physics numbers for the diagnosis, from ``lptfoam-plan.json`` or the case dictionaries.
+    """Physics numbers for the diagnosis, from the case dictionaries and ``lptfoam-plan.json``.
 
     Keys (each only when found): ``tau_p`` (Stokes particle response time, s), ``delta_t``,
     ``integration``, ``alpha_packed``, ``packing_model``, ``youngs_modulus``, ``solver``.
@@ -584,8 +594,14 @@ def case_context(case: str | Path) -> dict[str, Any]:
             # the packing limit is physical: it holds with or without a packing model
             if dec.get("solver") == "MPPICFoam" and dec.get("alpha_packed") is not None:
                 ctx["alpha_packed"] = float(dec["alpha_packed"])
+    # what the dictionaries say is what runs (a hand-edited deltaT or integration scheme wins
+    # over the plan); the plan's tau_p (from the scene's size distribution) wins over the
+    # dictionaries' representative diameter
     with contextlib.suppress(Exception):
-        ctx = {**_dict_context(case), **ctx}
+        tau = ctx.get("tau_p")
+        ctx = {**ctx, **_dict_context(case)}
+        if tau is not None:
+            ctx["tau_p"] = tau
     return ctx
 
 
@@ -995,7 +1011,9 @@ def run_case(
         summary = parse_log(log)
         diag = diagnose(step.returncode, summary, timed_out=step.timed_out,
                         stalled=step.stalled, context=physics())  # fmt: skip
-        where = step.name if log == Path(step.log) else f"{step.name} ({log.relative_to(case)})"
+        where = step.name
+        if log != Path(step.log):
+            where += f" ({os.path.relpath(log, case)})"
         diag = dataclasses.replace(diag, message=f"{where}: {diag.message}")
         return _finish(case, solver, steps, diag, t0, summary, n_procs, resumed_from, notes)
 
@@ -1035,6 +1053,8 @@ def run_case(
     parser = LiveParser(end_time)
 
     def on_line(line: str) -> bool | str:
+        if ":  Solving for " in line and "nan" not in line and "inf" not in line:
+            return False  # a linear-solver residual line: nothing for the parser (fast path)
         rec = parser.feed(line)
         if rec is not None and progress is not None:
             progress(parser)
@@ -1141,7 +1161,13 @@ def run_case(
 
 
 def _prewarm(case: Path, ctx: dict[str, Any]) -> None:
-    """Fill ``ctx`` with :func:`case_context` and import the result readers (a thread)."""
+    """Fill ``ctx`` with :func:`case_context` and import the result readers (a thread).
+
+    The thread runs at the lowest priority (Linux: nice is per thread), so on a busy machine
+    it does not take CPU from the solver; nothing is started from it.
+    """
+    with contextlib.suppress(Exception):
+        os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), 19)
     with contextlib.suppress(Exception):
         ctx.update(case_context(case))
     with contextlib.suppress(Exception):

@@ -1,0 +1,155 @@
+#!/usr/bin/env python
+"""Overhead of ``lptfoam run CASE`` against running the case's generated ``Allrun`` by hand.
+
+One case is generated from a scene (default: the bundled settling column, endTime 0.6 s,
+~1000 MPPICFoam steps). Each repetition copies the pristine case twice and runs, in
+alternating order (A B, B A, ...):
+
+* A: ``lptfoam run COPY --no-report`` (the Python CLI: OpenFOAM detection, mesh, solver with the
+  live log parser and progress, the checks of the written fields and cloud, the run record);
+* B: ``./Allrun`` in the other copy (``/bin/sh``: Allpre/blockMesh, the solver, ``grep End``).
+
+Whole-process wall time (``time.perf_counter`` around ``subprocess.run``) and CPU time of the
+children (``resource.getrusage(RUSAGE_CHILDREN)``) are taken per run. The overhead is the median
+of the per-pair ratios A/B - 1 (pairing keeps it meaningful when the machine's speed drifts),
+next to the medians of A and B. On a shared machine the wall figure is dominated by the other
+load; the CPU lptfoam spends besides the solver (total CPU - the solver's own ExecutionTime,
+against the same for Allrun) is printed as the load-independent overhead. Both runs of a
+pair must succeed and end with the same number of parcels; the case output is not compared
+bit for bit (MPPIC's stochastic isotropy model).
+
+Usage: ``python benchmarks/bench_runner.py [--reps 5] [--end-time 0.6] [--scene FILE]
+[--report]`` (``--report`` also times ``lptfoam run`` writing report.html). ~4 minutes with the
+defaults on 2 cores. Exit status 0 when the median overhead is at most ``--limit`` (5 %).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import tomllib
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+
+def generate(scene_path: Path, end_time: float, dest: Path) -> Path:
+    from lptfoam.advisor.advise import advise
+    from lptfoam.case.writer import write_case
+    from lptfoam.scene import parse_scene
+
+    data = tomllib.loads(scene_path.read_text())
+    data["run"]["end_time"] = end_time
+    data["run"]["write_interval"] = end_time / 4
+    scene = parse_scene(data, scene_path.stem)
+    return write_case(scene, advise(scene), dest).path
+
+
+def timed(cmd: list[str], cwd: Path, env: dict[str, str]) -> tuple[float, float, int, str]:
+    """(wall s, children CPU s, exit code, output) of one whole-process run."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=3600)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu, p.returncode, p.stdout + p.stderr
+
+
+def solver_cpu(case: Path, log: str) -> float:
+    """The solver's own CPU seconds (its last ``ExecutionTime``)."""
+    found = re.findall(r"^ExecutionTime = (\S+) s", (case / log).read_text(), flags=re.M)
+    return float(found[-1]) if found else float("nan")
+
+
+def parcels(case: Path, log: str) -> int | None:
+    found = re.findall(r"Current number of parcels\s+= (\d+)", (case / log).read_text())
+    return int(found[-1]) if found else None
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--end-time", type=float, default=0.6)
+    ap.add_argument("--scene", type=Path, default=ROOT / "cases" / "settling-column.toml")
+    ap.add_argument("--report", action="store_true", help="let lptfoam write report.html too")
+    ap.add_argument("--limit", type=float, default=0.05, help="largest accepted overhead")
+    ap.add_argument("--keep", action="store_true", help="keep the work folder")
+    args = ap.parse_args()
+
+    work = Path(tempfile.mkdtemp(prefix="bench-runner-"))
+    env = dict(os.environ, WM_PROJECT_DIR=os.environ.get("WM_PROJECT_DIR", "/usr/share/openfoam"))
+    lptfoam = [sys.executable, "-m", "lptfoam.cli", "run"]
+    try:
+        pristine = generate(args.scene, args.end_time, work / "pristine")
+        solver = next(
+            line.split()[1].rstrip(";")
+            for line in (pristine / "system" / "controlDict").read_text().splitlines()
+            if line.startswith("application")
+        )
+        print(f"case: {args.scene.name}, endTime {args.end_time} s, solver {solver}, "
+              f"{args.reps} pairs, alternating order")  # fmt: skip
+        rows = []
+        for i in range(args.reps):
+            a_dir, b_dir = work / f"a{i}", work / f"b{i}"
+            shutil.copytree(pristine, a_dir)
+            shutil.copytree(pristine, b_dir)
+            cmd_a = [*lptfoam, str(a_dir)] + ([] if args.report else ["--no-report"])
+            runs = {}
+            for which in "ab" if i % 2 == 0 else "ba":
+                if which == "a":
+                    runs["a"] = timed(cmd_a, ROOT, env)
+                else:
+                    runs["b"] = timed(["./Allrun"], b_dir, env)
+            (wa, ca, rca, out_a), (wb, cb, rcb, out_b) = runs["a"], runs["b"]
+            if rca != 0 or rcb != 0:
+                print(f"run {i}: lptfoam exit {rca}, Allrun exit {rcb}\n{out_a[-2000:]}"
+                      f"\n{out_b[-2000:]}")  # fmt: skip
+                return 2
+            na, nb = parcels(a_dir, f"log.{solver}"), parcels(b_dir, f"log.{solver}")
+            if na != nb:
+                print(f"run {i}: parcel counts differ: lptfoam {na}, Allrun {nb}")
+                return 2
+            sa, sb = solver_cpu(a_dir, f"log.{solver}"), solver_cpu(b_dir, f"log.{solver}")
+            rows.append((wa, wb, ca, cb, ca - sa, cb - sb))
+            print(f"  pair {i + 1}: lptfoam {wa:7.2f} s (cpu {ca:6.2f}, solver {sa:6.2f})   "
+                  f"Allrun {wb:7.2f} s (cpu {cb:6.2f}, solver {sb:6.2f})   ratio {wa / wb:.3f}"
+                  f"   parcels {na}")  # fmt: skip
+            shutil.rmtree(a_dir)
+            shutil.rmtree(b_dir)
+        wall_a = statistics.median(r[0] for r in rows)
+        wall_b = statistics.median(r[1] for r in rows)
+        cpu_a = statistics.median(r[2] for r in rows)
+        cpu_b = statistics.median(r[3] for r in rows)
+        ratio = statistics.median(r[0] / r[1] for r in rows)
+        cpu_ratio = statistics.median(r[2] / r[3] for r in rows)
+        orch_a = statistics.median(r[4] for r in rows)
+        orch_b = statistics.median(r[5] for r in rows)
+        print()
+        print(f"{'':24s}{'lptfoam run':>14s}{'./Allrun':>12s}{'ratio':>9s}")
+        print(f"{'wall s (median)':24s}{wall_a:14.2f}{wall_b:12.2f}{ratio:9.3f}")
+        print(f"{'cpu s (median)':24s}{cpu_a:14.2f}{cpu_b:12.2f}{cpu_ratio:9.3f}")
+        print(f"{'cpu s besides solver':24s}{orch_a:14.2f}{orch_b:12.2f}")
+        print(f"orchestration cpu (total - the solver's ExecutionTime), load-independent: "
+              f"{100 * (orch_a - orch_b) / cpu_b:+.1f} % of the Allrun's cpu")  # fmt: skip
+        print(f"overhead (median of paired wall ratios): {100 * (ratio - 1):+.1f} % "
+              f"(min {100 * (min(r[0] / r[1] for r in rows) - 1):+.1f} %, "
+              f"max {100 * (max(r[0] / r[1] for r in rows) - 1):+.1f} %; limit "
+              f"{100 * args.limit:.0f} %)")  # fmt: skip
+        return 0 if ratio - 1 <= args.limit else 1
+    finally:
+        if not args.keep:
+            shutil.rmtree(work, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
