@@ -746,6 +746,19 @@ class Scene(_Strict):
     def gravity_magnitude(self) -> float:
         return math.sqrt(sum(c * c for c in self.fluid.gravity))
 
+    def carrier_turbulence(self) -> tuple[float, float, float]:
+        """Initial/inlet (k, epsilon, omega) of a RAS carrier: the fluid's intensity and length
+        scale (default 7 % of the smallest extent) at its largest initial or inlet speed."""
+        from lptfoam.physics.numbers import turbulence_from_intensity
+
+        speed = max(
+            [math.hypot(*self.fluid.velocity)]
+            + [math.hypot(*p.velocity) for p in self.domain.patches if p.velocity is not None]
+            + [1e-3]
+        )
+        length = self.fluid.mixing_length or 0.07 * min(self.domain.extent)
+        return turbulence_from_intensity(speed, self.fluid.turbulence_intensity, length)
+
 
 # --------------------------------------------------------------------------- cross checks
 

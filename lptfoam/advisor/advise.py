@@ -31,7 +31,6 @@ LIFT_RATIO = 0.05
 DISPERSION_STOKES_MAX = 10.0
 MAX_SUBCYCLES = 200
 COLLISION_STEPS = 12
-CMU = 0.09
 ANALYTICAL_DT_RATIO = 0.1
 
 SRC_VM = (
@@ -56,14 +55,6 @@ def _injection_speed(inj: Any) -> float:
         return _norm(velocity)
     speed = getattr(inj, "speed", None)
     return float(speed) if isinstance(speed, int | float) else 0.0
-
-
-def _turbulence(scene: Scene, u_flow: float) -> tuple[float, float]:
-    """Carrier k and epsilon from intensity and length scale (standard inlet estimates)."""
-    f = scene.fluid
-    k = 1.5 * (f.turbulence_intensity * max(u_flow, 1e-3)) ** 2
-    length = f.mixing_length or 0.07 * min(scene.domain.extent)
-    return k, CMU**0.75 * k**1.5 / length
 
 
 def scene_quantities(scene: Scene) -> dict[str, Quantity]:
@@ -121,7 +112,7 @@ def scene_quantities(scene: Scene) -> dict[str, Quantity]:
     note("cost_estimate", "C", numbers.cost_estimate(max(n_p, 2.0)),
          source="N log N relative to 1e5 particles (lecture)")  # fmt: skip
     if f.turbulence != "laminar":
-        k, eps = _turbulence(scene, u_flow)
+        k, eps, _ = scene.carrier_turbulence()
         note("turbulent_kinetic_energy", "k", k, "m2/s2", "1.5 (I U)^2")
         note("dissipation_rate", "epsilon", eps, "m2/s3", "C_mu^0.75 k^1.5 / l")
         t_e = float(numbers.eddy_turnover_time(k, eps))

@@ -39,6 +39,7 @@ from lptfoam.models.mppic import (
     ImplicitPacking,
     IsotropicTimeScale,
 )
+from lptfoam.physics.numbers import parcel_mass
 from lptfoam.scene import Scene
 
 CLOUD = "kinematicCloud"
@@ -61,7 +62,6 @@ MESH_PATCH_TYPE = {
     "symmetry": "symmetry",
     "empty": "empty",
 }
-CMU = 0.09
 
 
 @dataclass
@@ -75,10 +75,6 @@ class CaseContext:
     @property
     def solver(self) -> str:
         return self.variables["solver"]
-
-
-def particle_mass(d: float, rho: float) -> float:
-    return rho * math.pi * d**3 / 6.0
 
 
 def _entry(family: str, of_type: str, **values: Any) -> dict[str, Any]:
@@ -117,16 +113,8 @@ def _turbulence(scene: Scene, solver: str) -> dict[str, Any]:
 
 
 def _turbulence_values(scene: Scene) -> dict[str, float]:
-    """Initial/inlet k, epsilon, omega from intensity and length scale (standard estimates)."""
-    u_ref = max(
-        [math.hypot(*scene.fluid.velocity)]
-        + [math.hypot(*p.velocity) for p in scene.domain.patches if p.velocity is not None]
-        + [1e-3]
-    )
-    k = 1.5 * (scene.fluid.turbulence_intensity * u_ref) ** 2
-    length = scene.fluid.mixing_length or 0.07 * min(scene.domain.extent)
-    eps = CMU**0.75 * k**1.5 / length
-    omega = math.sqrt(k) / (CMU**0.25 * length)
+    """Initial/inlet k, epsilon, omega of the carrier (see :meth:`Scene.carrier_turbulence`)."""
+    k, eps, omega = scene.carrier_turbulence()
     return {"k": k, "epsilon": eps, "omega": omega}
 
 
@@ -439,7 +427,7 @@ def _injections(
     d_mean = scene.particles.mean_diameter
     v_p = math.pi * d_mean**3 / 6
     rho_p = scene.particles.density
-    m_particle = particle_mass(d_mean, rho_p)
+    m_particle = float(parcel_mass(1, d_mean, rho_p))
     end = scene.run.end_time
     injections: list[dict[str, Any]] = []
     positions: dict[str, np.ndarray] = {}
@@ -555,7 +543,7 @@ def _collisions(scene: Scene, plan: Plan, solver: str) -> dict[str, Any]:
     contact = m.contact or plan.get("contact", "hertz")
     b = 1.0 if contact == "linear" else 1.5
     steps = m.collision_resolution_steps or int(pair.get("resolution_steps", 12))
-    mass = particle_mass(d, p.density)
+    mass = float(parcel_mass(1, d, p.density))
     v = max(_q(plan, "reference_velocity", 0.0), _q(plan, "fall_velocity", 0.0), 0.1)
     from lptfoam.physics.collisions import openfoam_pair_moduli, openfoam_wall_moduli
 

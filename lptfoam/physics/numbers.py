@@ -9,6 +9,8 @@ Sources: "Multiscale Modelling of Multiphase Flows: Lagrangian Particle Tracking
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -173,3 +175,15 @@ def moore_law_particle_count(
         df = np.exp(x) * (x + 1.0) / np.log(10.0)
         x = x - f / df
     return np.exp(x)
+
+
+def turbulence_from_intensity(
+    velocity: float, intensity: float, length: float, c_mu: float = 0.09
+) -> tuple[float, float, float]:
+    """Standard inlet estimates (k, epsilon, omega) from a turbulence intensity and length scale.
+
+    k = 1.5 (I U)^2, epsilon = C_mu^(3/4) k^(3/2) / l, omega = sqrt(k) / (C_mu^(1/4) l)
+    (e.g. Versteeg & Malalasekera, An Introduction to CFD, 2nd ed., section 3.7.5).
+    """
+    k = 1.5 * (intensity * velocity) ** 2
+    return k, c_mu**0.75 * k**1.5 / length, math.sqrt(k) / (c_mu**0.25 * length)

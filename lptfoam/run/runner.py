@@ -45,6 +45,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from lptfoam.results.times import list_times
 from lptfoam.run.diagnose import Diagnosis, diagnose
 from lptfoam.run.logparse import (
     LogParser,
@@ -397,19 +398,8 @@ def _graceful_stop(grace: float) -> Callable[[subprocess.Popen[str]], None]:
 
 
 def _time_dirs(case: Path) -> list[tuple[float, str]]:
-    out = []
-    if not case.is_dir():
-        return out
-    for p in case.iterdir():
-        if not p.is_dir():
-            continue
-        try:
-            v = float(p.name)
-        except ValueError:
-            continue
-        if math.isfinite(v):
-            out.append((v, p.name))
-    return sorted(out)
+    """Numeric time folders of ``case`` (none if the folder does not exist)."""
+    return list_times(case) if case.is_dir() else []
 
 
 def _files(d: Path) -> set[Path]:

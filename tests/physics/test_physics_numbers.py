@@ -81,3 +81,14 @@ def test_moore_law_table_of_the_lecture():
     for years in (10.0, 50.0):
         n = nb.moore_law_particle_count(years)
         assert n * math.log10(n) == pytest.approx(5e5 * 2 ** (years / 1.5), rel=1e-10)
+
+
+def test_turbulence_from_intensity_hand_values():
+    # U = 10 m/s, I = 5 %, l = 0.01 m: k = 1.5 (0.5)^2 = 0.375 m2/s2,
+    # epsilon = 0.09^0.75 0.375^1.5 / 0.01 = 3.7734 m2/s3, omega = sqrt(k)/(0.09^0.25 l) = 111.80
+    from lptfoam.physics.numbers import turbulence_from_intensity
+
+    k, eps, omega = turbulence_from_intensity(10.0, 0.05, 0.01)
+    assert k == pytest.approx(0.375)
+    assert eps == pytest.approx(3.7734, rel=1e-4)
+    assert omega == pytest.approx(111.80, rel=1e-4)
