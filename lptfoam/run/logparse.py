@@ -329,6 +329,23 @@ _WARNING = re.compile(r"--> FOAM Warning\s*:?\s*(.*)$")
 _FILELOC = re.compile(r"^\s*file:\s*(.+?)\s+(?:from line (\d+) to line (\d+)|at line (\d+))\.?\s*$")
 _FROMFN = re.compile(r"^\s*From (?:function )?(.*)$")
 _INFILE = re.compile(r"^\s*in file (.*)$")
+_ATLINE = re.compile(r"^\s*at line (\d+)\.?\s*$")  # tail of an "in file" line split by MPI
+_SRC_LINE = re.compile(r"\s+at line \d+$")
+_SRC_FILE = re.compile(r"/\S+\.[CH]\b")
+
+
+def _fatal_ids(message: str, function: str | None, source: str | None) -> set[str]:
+    """Identifiers by which copies of one fatal error printed by several ranks match."""
+    ids = set()
+    first = message.split("\n", 1)[0].strip()
+    if first:
+        ids.add("m:" + first)
+    if function:
+        ids.add("f:" + function.strip())
+    m = _SRC_FILE.search(source or "")
+    if m:
+        ids.add("s:" + m.group(0))
+    return ids
 _EXITING = re.compile(r"^(FOAM (?:parallel run )?(?:exiting|aborting))\s*$")
 _STACK = re.compile(r"#(\d+)\s+(.*)$")
 _MPI_SIG = re.compile(r"(?:exited on signal|Signal:)\s*(?:[A-Za-z ]*\()?(\d+)")
@@ -411,8 +428,8 @@ class LogParser:
         # unprefixed lines belong to the rank that printed last
         self._fatals: dict[int | None, dict[str, Any]] = {}
         self._last_rank: int | None = None
-        self._fatal_seen: set[str] = set()
-        self._fatal_key: str | None = None  # key of the block kept in summary.fatal
+        self._fatal_seen: list[set[str]] = []  # identifiers of each distinct fatal error
+        self._fatal_key: set[str] | None = None  # identifiers of the block in summary.fatal
         # warning block
         self._warn: dict[str, Any] | None = None
         # (message, function) -> (index in summary.warnings, {rank: count})
@@ -872,6 +889,11 @@ class LogParser:
         # done: swallow blank lines until FOAM exiting
         if not stripped:
             return True
+        ma = _ATLINE.match(line)
+        if ma and f.get("source") and not _SRC_LINE.search(f["source"]):
+            # interleaved parallel output can break "in file X at line N." in two
+            f["source"] = f"{f['source']} at line {ma.group(1)}"
+            return True
         self._close_fatal(f["rank"])
         return False
 
@@ -893,23 +915,26 @@ class LogParser:
         while out and not out[-1]:
             out.pop()
         message = "\n".join(out)
-        # every rank prints the same error; parallel output interleaves and can garble the
-        # message lines of one copy, so copies are recognised by the OpenFOAM source location
-        key = f"{f.get('function')}|{f.get('source')}" if f.get("function") else message
+        # every rank prints the same error, and parallel output interleaves (even mid-line), so
+        # a copy is recognised by any one of: first message line, function, source file
+        key = _fatal_ids(message, f.get("function"), f.get("source"))
         kept = self._s.fatal
-        if key in self._fatal_seen:
+        seen = next((ids for ids in self._fatal_seen if ids & key), None)
+        if seen is not None:
+            seen |= key
             # another rank's copy: prefer the master's (rank 0 prints the real file location,
             # the others "IOstream ... at line 0"); ranks may reach the pipe in any order
             if not (
-                key == self._fatal_key
+                seen is self._fatal_key
                 and kept is not None
                 and kept.rank is not None
                 and f["rank"] is not None
                 and f["rank"] < kept.rank
             ):
                 return
+            key = seen
         else:
-            self._fatal_seen.add(key)
+            self._fatal_seen.append(key)
             self._s.fatal_count += 1
             if kept is not None:  # keep the first distinct error
                 return

@@ -362,3 +362,37 @@ def test_parallel_fatal_blocks_interleaved():
     assert (s.fatal.file, s.fatal.scope) == ("/c/constant/kinematicCloudProperties", "subModels")
     assert (s.fatal.line_start, s.fatal.function) == (60, "New(const dictionary&)")
     assert s.exit_message == "FOAM parallel run aborting" and s.stack_trace
+
+
+@pytest.mark.parametrize("garble", ["split_line", "mid_line"])
+def test_parallel_fatal_copies_garbled_mid_line(garble):
+    # two patterns seen in real 2-rank v1912 logs (CI, 2026-12): rank 0's "in file" line broken
+    # in two by a newline, and rank 1's "in file" line with rank 0's stack trace inside it
+    src = "/build/src/lagrangian/PatchInteractionModelNew.C"
+    fn = "[0]     From function static Foam::autoPtr<P> Foam::P::New(const dictionary&)\n"
+    if garble == "split_line":
+        in0, in1 = f"[0]     in file {src}\n at line 49.\n", f"[1]     in file {src} at line 49.\n"
+    else:
+        in0 = f"[0]     in file {src} at line 49.\n"
+        in1 = f"[1]     in file [0] #0  {src} at line Foam::error::printStack(Foam::Ostream&)49.\n"
+    block = (
+        "[{r}] --> FOAM FATAL IO ERROR: \n[{r}] Unknown patchInteractionModel type x\n\n"
+        "Valid patchInteractionModel types :\n5(localInteraction none)\n[{r}] \n"
+        "[{r}] file: {file}\n[{r}] \n"
+    )
+    text = (
+        header(nprocs=2)
+        + block.format(
+            r=0, file="/c/constant/kinematicCloudProperties.subModels from line 60 to line 181."
+        )
+        + fn
+        + in0
+        + "[0] \nFOAM parallel run aborting\n[0] \n[1] \n"
+        + block.format(r=1, file="IOstream.subModels at line 0.")
+        + fn.replace("[0]", "[1]")
+        + in1
+        + "[1] \nFOAM parallel run aborting\n[1] \n"
+    )
+    s = parse_log(text)
+    assert s.fatal_count == 1 and s.fatal.rank == 0 and s.fatal.line_start == 60
+    assert s.fatal.source == f"{src} at line 49"
