@@ -21,6 +21,10 @@ mass_loss                   ``expected_mass`` given and mass in system + escaped
                             or the written cloud's mass differs from the log's (``written``)
 over_packed                 ``alpha_packed`` given and max cell volume fraction > alpha_packed
                             + ``packing_margin`` (severity "warning")
+under_resolved              Euler integration with ``delta_t`` > EULER_FAIL_RATIO ``tau_p``:
+                            stable (v1912's Euler is implicit) but the particle velocity
+                            relaxation is not resolved; the analytical scheme costs the same
+                            (severity "warning"; 1 < ratio <= EULER_FAIL_RATIO: a note only)
 success                     none of the above and rc == 0
 ==========================  ================================================================
 
@@ -44,7 +48,7 @@ from typing import Any
 
 from .logparse import LogSummary, StepRecord
 
-__all__ = ["KINDS", "Diagnosis", "diagnose"]
+__all__ = ["DOUBTED_KINDS", "KINDS", "Diagnosis", "diagnose"]
 
 KINDS = (
     "success",
@@ -60,7 +64,14 @@ KINDS = (
     "incomplete",
     "mass_loss",
     "over_packed",
+    "under_resolved",
 )
+
+#: Euler steps longer than this many particle response times fail as ``under_resolved``
+EULER_FAIL_RATIO = 10.0
+#: failures of a stable run that reached its end time, doubted for accuracy only: studies of
+#: accuracy (sweeps, verification) measure these runs anyway, their error is the verdict
+DOUBTED_KINDS = ("under_resolved",)
 
 _SIGNAMES = {
     1: "SIGHUP",
@@ -876,10 +887,22 @@ def diagnose(
         # v1912's Euler is linearly implicit (dtEff = dt/(1 + dt/tau_p)): stable at any ratio,
         # but the slip decays by 1/(1 + r) per step instead of exp(-r)
         r = ev.get("delta_t_over_tau_p") or 0.0
-        notes.append(
-            tau + f" (the run is stable: OpenFOAM's Euler scheme is implicit, but it relaxes the"
-            f" slip velocity by 1/(1+{r:.3g}) per step instead of exp(-{r:.3g}))"
+        relax = (
+            f"OpenFOAM's Euler scheme is implicit, so the run is stable, but it relaxes the slip"
+            f" velocity by 1/(1+{r:.3g}) = {1 / (1 + r):.2g} per step instead of"
+            f" exp(-{r:.3g}) = {math.exp(-r):.2g}"
         )
+        if r > EULER_FAIL_RATIO:
+            return out(
+                "under_resolved",
+                f"finished at {t_str}, but each time step is {r:.0f} particle response times"
+                f" with Euler integration (limit {EULER_FAIL_RATIO:g})",
+                relax + ": particle transients (injection, acceleration, wall rebound) are"
+                " smeared over steps longer than they last",
+                tau + "; the analytical scheme costs the same per step",
+                severity="warning",
+            )
+        notes.append(f"{tau} ({relax})")
         severity = "warning"
     msg = f"finished at {t_str} in {s.n_steps} steps" + (
         f", {ev['n_parcels']} parcels" if ev.get("n_parcels") is not None else ""

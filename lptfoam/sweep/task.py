@@ -24,6 +24,7 @@ import traceback
 from pathlib import Path
 from typing import Any
 
+from lptfoam.run.diagnose import DOUBTED_KINDS
 from lptfoam.sweep.cases import CaseSpec, GenerationError, build_scene, is_fresh, write_variant
 from lptfoam.sweep.paths import PathError, get_path
 from lptfoam.sweep.spec import SweepError
@@ -165,6 +166,9 @@ def run_task(
         rec.write(status="running", progress=0.0, quantities=quantities)
         result = _run(case_dir, case, scene, plan, execution, rec)
         d = result.diagnosis
+        # an under-resolved but finished run is a data point of an accuracy study: measured,
+        # kept as ok, its kind recorded
+        usable = result.ok or d.kind in DOUBTED_KINDS  # given only to runs that finished clean
         fields: dict[str, Any] = {
             "kind": d.kind,
             "message": d.message,
@@ -173,20 +177,20 @@ def run_task(
             "solver_time": _solver_time(result),
             "cpu_time": _cpu_time(result),
             "finished": time.time(),
-            "progress": 1.0 if result.ok else None,
+            "progress": 1.0 if usable else None,
         }
-        if result.ok:
+        if usable:
             try:
                 values, errors, _ = case_metrics(case_dir, spec, case.params, quantities)
             except Exception as exc:  # the run is a result even if a reader fails
                 values, errors = {}, {"*": f"metrics failed: {type(exc).__name__}: {exc}"}
             fields.update(metrics=values, metric_errors=errors)
-        rec.write(status="ok" if result.ok else "failed", **fields)
+        rec.write(status="ok" if usable else "failed", **fields)
         print(
             f"{case.case_id}: {'ok' if result.ok else d.kind}: {d.message} "
             f"({result.wall_time:.2f} s)"
         )
-        return EXIT_OK if result.ok else EXIT_FAILED
+        return EXIT_OK if usable else EXIT_FAILED
     except KeyboardInterrupt:
         rec.write(
             status="interrupted",

@@ -24,6 +24,7 @@ import numpy as np
 from lptfoam.advisor.advise import advise
 from lptfoam.advisor.plan import Plan
 from lptfoam.case.writer import write_case
+from lptfoam.run.diagnose import DOUBTED_KINDS
 from lptfoam.run.runner import RunResult, run_case
 from lptfoam.scene import Scene, parse_scene
 
@@ -33,8 +34,9 @@ RUN_TIMEOUT = 2400.0
 
 #: diagnoses of a solver that reached its end time that verification measures anyway (the
 #: measurement itself says whether the result is right): the fluidized bed's escape
-#: bookkeeping trips lptfoam's mass check, an MPPIC variant may pack a cell above alphaPacked
-LENIENT = ("mass_loss", "over_packed")
+#: bookkeeping trips lptfoam's mass check, an MPPIC variant may pack a cell above alphaPacked,
+#: time-step studies run Euler far above tau_p on purpose
+LENIENT = ("mass_loss", "over_packed", *DOUBTED_KINDS)
 
 
 class VerifyRunError(RuntimeError):

@@ -273,5 +273,21 @@ def test_every_kind_is_reachable():
         d(run([0.1], mass=0.5), expected_mass=1.0).kind,
         d(run([0.1], alpha=(0.1, 0.9)), alpha_packed=0.6).kind,
         d(run([0.1], subcycles=5000, end=False), rc=-15, stopped="subcycles").kind,
+        d(OK, context={"tau_p": 3e-4, "delta_t": 1e-2, "integration": "Euler"}).kind,
     }
     assert kinds | {"interrupted"} == set(KINDS)  # "interrupted" (Ctrl-C) is the runner's
+
+
+@pytest.mark.parametrize(
+    ("dt", "kind", "ok", "severity"),
+    [
+        (2e-4, "success", True, "ok"),  # dt < tau_p: nothing to say
+        (2.9e-3, "success", True, "warning"),  # 9.7 tau_p: a note, still a success
+        (3.3e-3, "under_resolved", False, "warning"),  # 11 tau_p: a failure
+    ],
+)
+def test_euler_ratio_limit(dt, kind, ok, severity):
+    r = d(OK, end_time=0.3, context={"tau_p": 3e-4, "delta_t": dt, "integration": "Euler"})
+    assert (r.kind, r.ok, r.severity) == (kind, ok, severity)
+    same = d(OK, end_time=0.3, context={"tau_p": 3e-4, "delta_t": dt, "integration": "analytical"})
+    assert same.ok and same.kind == "success"

@@ -62,19 +62,19 @@ def tutorial(tmp: Path, path: str, **control: str) -> Path:
     return case
 
 
-def test_euler_far_above_tau_p_is_flagged_and_analytical_is_clean(tmp_path, of_env):
+def test_euler_far_above_tau_p_fails_and_analytical_is_clean(tmp_path, of_env):
     """dt = 39 tau_p with Euler. v1912's Euler is linearly implicit, so the run is stable; the
-    diagnosis must still say so, with the ratio and the remedy, and --strict makes it fail.
-    The same case with the analytical scheme passes without the warning."""
+    diagnosis must still fail it (under-resolved relaxation), with the ratio and the remedy.
+    The same case with the analytical scheme passes without a note."""
     data = hard_scene("euler-large-dt")
     euler = generate(tmp_path, data, "euler")
-    rc, out, rec = lptfoam_run(euler, "--strict", "--timeout", "120")
+    rc, out, rec = lptfoam_run(euler, "--timeout", "120")
     d = rec["diagnosis"]
-    assert rc == 1 and d["ok"] and d["severity"] == "warning"
-    assert "success with warnings" in out
-    note = " ".join(d["notes"])
-    assert "39 times the particle response time" in note
-    assert "analytical" in note and "delta_t <= 7e-4 s" in note
+    assert rc == 1 and not d["ok"] and d["kind"] == "under_resolved", out
+    assert "39 particle response times with Euler" in d["message"]
+    # implicit Euler: slip kept 1/(1 + 38.9) = 0.025 per step against exp(-38.9) = 1.3e-17
+    assert "1/(1+38.9) = 0.025" in d["cause"] and "exp(-38.9) = 1.3e-17" in d["cause"]
+    assert "analytical" in d["suggestion"] and "delta_t <= 7e-4 s" in d["suggestion"]
     assert d["evidence"]["delta_t_over_tau_p"] == pytest.approx(0.03 / 7.716e-4, rel=1e-3)
 
     analytical = generate(tmp_path, hard_scene("euler-large-dt", integration="analytical"), "an")
