@@ -15,10 +15,11 @@ Binary lists are raw bytes (byte order / label / scalar size from ``arch``) betw
 as strided views (no per-field copy).
 
 ASCII list bodies are cut into ~``ASCII_CHUNK`` pieces at line breaks and parsed with the pandas
-C tokenizer when pandas is importable (imported lazily; optional), else with
+C tokenizer when pandas is importable (imported lazily; optional; see :mod:`pdtable`), else with
 ``numpy.fromstring``; both round correctly.  For vectors the parentheses are handled inside the
-tokenizer (``(`` as line terminator, ``)`` as comment start); ``Cloud`` records have them deleted
-first.  Large lists in plain files (>= ``THREADS_MIN_BYTES``) are parsed on a few threads.
+tokenizer (``(`` as line terminator, ``)`` as comment start); ``Cloud`` records have them mapped
+to spaces first.  Lists in plain files of at least ``THREADS_MIN_BYTES`` are parsed on a few
+threads (the tokenizer runs outside the GIL).
 Anything the fast path rejects (``nan``, tabs, several values per line) goes through the careful
 numpy path, which validates the parenthesis structure.
 
@@ -29,7 +30,6 @@ classes, malformed numbers) raise :class:`FoamReadError`; nothing is silently pa
 from __future__ import annotations
 
 import gzip
-import io
 import os
 import re
 import warnings
@@ -40,6 +40,8 @@ from pathlib import Path
 from typing import BinaryIO
 
 import numpy as np
+
+from . import pdtable
 
 __all__ = [
     "FoamReadError",
@@ -67,7 +69,6 @@ _STREAM_ERRORS = (EOFError, zlib.error, gzip.BadGzipFile)
 _WS = b" \t\n\r\f\v"
 _DELIMS = frozenset(b' \t\n\r\f\v;{}()[]"')
 _HEADER_ENTRY = re.compile(rb'(\w+)\s+("(?:[^"\\]|\\.)*"|[^;]*?)\s*;')
-_PARENS = b"()"
 _READ_BLOCK = 1 << 16
 #: size of the text pieces handed to the ASCII number parser (bounds the temporary memory)
 ASCII_CHUNK = 2 << 20
@@ -217,8 +218,7 @@ def _use_numpy_backend(flag: bool) -> None:
         _pd, _pd_checked = None, False
 
 
-class _ParseFailed(Exception):
-    pass
+_ParseFailed = pdtable.ParseFailed
 
 
 def _np_numbers(text: bytes | bytearray | memoryview, dtype: np.dtype) -> np.ndarray:
@@ -241,30 +241,6 @@ def _np_numbers(text: bytes | bytearray | memoryview, dtype: np.dtype) -> np.nda
 
 
 _PAREN_TO_SPACE = bytes.maketrans(b"()", b"  ")
-
-
-def _pd_table(text, ncols: int, dtypes, vector_trick: bool):
-    """Parse OpenFOAM list lines with the pandas C engine; returns a DataFrame or raises."""
-    pd = _pandas()
-    kw = dict(
-        sep=" ",
-        header=None,
-        engine="c",
-        na_filter=False,
-        dtype=dtypes,
-        skip_blank_lines=True,
-    )
-    if vector_trick:
-        # "(x y z)\n(x y z)\n": '(' ends a line and ')' starts a comment -> no copy/translate
-        # (pieces start with a line break: the first "line" is that break -> skiprows=1)
-        kw.update(lineterminator="(", comment=")", skiprows=1)
-    try:
-        df = pd.read_csv(io.BytesIO(text), **kw)
-    except Exception as e:  # ParserError, ValueError, OverflowError ...
-        raise _ParseFailed(str(e)) from None
-    if df.shape[1] != ncols:
-        raise _ParseFailed(f"{df.shape[1]} columns per line, expected {ncols}")
-    return df
 
 
 # --------------------------------------------------------------------------------------------
@@ -839,7 +815,7 @@ class FoamFileReader:
             return np.empty((0, ncomp), pdt)
         if len(piece) >= PANDAS_MIN_BYTES and _pandas() is not None and piece[:1] in b"\n\r":
             try:
-                return _pd_table(piece, ncomp, pdt, vector_trick=ncomp > 1).to_numpy(dtype=pdt)
+                return pdtable.table(_pandas(), piece, ncomp, pdt)
             except _ParseFailed:
                 pass  # unusual layout (nan/inf, tabs, several per line): careful path below
         try:
@@ -864,7 +840,9 @@ class FoamFileReader:
         if n is None:
             raise self.error("Cloud record list without a size")
         scal = np.empty((n, nscalar), np.float64)
-        labs = np.empty((n, nlabel), np.int64)
+        # labels go straight into the file's label type (int32 unless label=64), widened to
+        # int64 only if a value does not fit (label=64 data written in ASCII)
+        labs = np.empty((n, nlabel), self.label_dtype.newbyteorder("="))
         done = 0
         pieces = self._ascii_pieces(last)
         fn = lambda pc: self._parse_record_piece(pc, nscalar, nlabel)  # noqa: E731
@@ -872,12 +850,14 @@ class FoamFileReader:
             k = len(s)
             if done + k > n:
                 raise self.error(f"record list: more than the declared {n} records")
+            if k and labs.dtype.itemsize == 4 and (lab.min() < -(2**31) or lab.max() >= 2**31):
+                labs = labs.astype(np.int64)
             scal[done : done + k] = s
             labs[done : done + k] = lab
             done += k
         if done != n:
             raise self.error(f"record list: declared {n} records, found {done}")
-        return scal, _to_label(labs, self)
+        return scal, labs
 
     def _parse_record_piece(self, piece, nscalar, nlabel):
         ncols = nscalar + nlabel
@@ -885,12 +865,7 @@ class FoamFileReader:
             return np.empty((0, nscalar)), np.empty((0, nlabel), np.int64)
         if len(piece) >= PANDAS_MIN_BYTES and _pandas() is not None and piece[:1] in b"\n\r":
             try:
-                stripped = piece.translate(None, _PARENS)
-                a = _pd_table(stripped, ncols, np.float64, vector_trick=False).to_numpy()
-                lab = a[:, nscalar:]
-                labi = lab.astype(np.int64)
-                if np.array_equal(labi, lab):
-                    return a[:, :nscalar], labi
+                return pdtable.records(_pandas(), piece, nscalar, nlabel)
             except _ParseFailed:
                 pass
         try:
@@ -948,8 +923,9 @@ _PAREN_RE = re.compile(rb"[()]")
 #: threads parsing ASCII pieces (None: as many as usable CPUs, at most 4; 1: no threads).
 #: pandas' C tokenizer releases the GIL, as pandas' own parallel ``read_csv`` relies on.
 ASCII_THREADS: int | None = None
-#: smallest list (bytes of text) parsed on several threads
-THREADS_MIN_BYTES = 64 << 20
+#: smallest list (bytes of text) parsed on several threads (below, temporaries of the pieces in
+#: flight would dominate peak memory)
+THREADS_MIN_BYTES = 8 << 20
 #: smaller pieces go to numpy.fromstring (pandas' ~1 ms per call costs more there)
 PANDAS_MIN_BYTES = 64 << 10
 
@@ -985,9 +961,9 @@ class _Range:
 def _map_pieces(pieces: Iterator[bytes | _Range], fn, reader: FoamFileReader):
     """``fn(piece)`` for each piece, in order; parsed on a small thread pool when useful.
 
-    Threads are used for lists of at least ``THREADS_MIN_BYTES`` of text in a plain file
-    (each thread's parse temporaries, ~10 MB, stay small against the result then), at most
-    ``threads`` pieces being parsed at a time.
+    Threads are used for lists of at least ``THREADS_MIN_BYTES`` of text in a plain file, with
+    at most ``threads + 1`` pieces in flight: each costs ~5x its text in parse temporaries
+    (~10 MB for 2 MB of text), which keeps the peak under twice the result from ~1e6 values.
     """
 
     def call(pc):  # the read of a range happens on the parsing thread
@@ -1013,7 +989,7 @@ def _map_pieces(pieces: Iterator[bytes | _Range], fn, reader: FoamFileReader):
         pending = deque([ex.submit(call, first), ex.submit(call, second)])
         try:
             for pc in pieces:
-                if len(pending) >= nthreads:
+                if len(pending) > nthreads:
                     yield pending.popleft().result()
                 pending.append(ex.submit(call, pc))
             while pending:

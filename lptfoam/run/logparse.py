@@ -346,6 +346,8 @@ def _fatal_ids(message: str, function: str | None, source: str | None) -> set[st
     if m:
         ids.add("s:" + m.group(0))
     return ids
+
+
 _EXITING = re.compile(r"^(FOAM (?:parallel run )?(?:exiting|aborting))\s*$")
 _STACK = re.compile(r"#(\d+)\s+(.*)$")
 _MPI_SIG = re.compile(r"(?:exited on signal|Signal:)\s*(?:[A-Za-z ]*\()?(\d+)")

@@ -11,6 +11,7 @@ import results_foamwrite as fw
 from lptfoam.results import (
     FoamReadError,
     RaggedField,
+    pdtable,
     read_barycentric,
     read_cloud,
     read_cloud_field,
@@ -21,14 +22,16 @@ from lptfoam.results import (
 from lptfoam.results import foamfile as ff
 
 
-@pytest.fixture(params=["pandas", "pandas-threads", "numpy"])
+@pytest.fixture(params=["pandas", "pandas-threads", "pandas-read_csv", "numpy"])
 def backend(request, monkeypatch):
-    """Run a test with the pandas fast path, with it on threads and tiny pieces (so that even
-    small lists are cut into many pieces parsed in parallel), and with the numpy fallback."""
+    """Run a test with the pandas fast path (reused C parsers), with it on threads and tiny
+    pieces (so that even small lists are cut into many pieces parsed in parallel), through
+    the public pandas.read_csv only, and with the numpy fallback."""
     if request.param == "numpy":
         ff._use_numpy_backend(True)
     else:
         monkeypatch.setattr(ff, "PANDAS_MIN_BYTES", 0)  # small test files too
+        monkeypatch.setattr(pdtable, "_reuse_ok", False if request.param.endswith("csv") else None)
     if request.param == "pandas-threads":
         monkeypatch.setattr(ff, "ASCII_CHUNK", 2048)
         monkeypatch.setattr(ff, "THREADS_MIN_BYTES", 0)
@@ -292,6 +295,8 @@ def test_positions_binary_malformed(tmp_path, what):
         b"(1 2 3) 4\n(1 2 3) 4 5\n",  # extra label
         b"(1 2 3) 4\n(1 2 3) 4.5\n",  # non-integer cell
         b"(1 2 3) 4\n",  # fewer records than declared
+        b"(1 2 3) 4 5\n(1 2 3) 4\n",  # extra label on the first line (usecols ignores it)
+        b"(1 2 3 4) 5 6 7 8\n(1 2 3 4) 5 6 7 8\n",  # coordinates records, not positions
     ],
 )
 def test_positions_ascii_malformed(tmp_path, backend, lines):
@@ -300,6 +305,16 @@ def test_positions_ascii_malformed(tmp_path, backend, lines):
     p.write_bytes(hdr + b"2\n(\n" + lines + b")\n" + fw.END)
     with pytest.raises(FoamReadError):
         read_positions(p)
+
+
+def test_positions_ascii_two_records_per_line(tmp_path, backend):
+    # OpenFOAM's Istream reads tokens, so records need not be one per line; the fast path
+    # refuses the layout and the careful path reads it
+    p = tmp_path / "positions"
+    hdr = fw.header("Cloud<basicKinematicMPPICParcel>", "positions", False)
+    p.write_bytes(hdr + b"3\n(\n(1 2 3) 4 (5 6 7) 8\n(9 10 11) 12\n)\n" + fw.END)
+    xyz, cell = read_positions(p)
+    assert xyz.tolist() == [[1, 2, 3], [5, 6, 7], [9, 10, 11]] and cell.tolist() == [4, 8, 12]
 
 
 def test_positions_wrong_file(tmp_path):
@@ -476,3 +491,14 @@ def test_read_cloud_without_positions(tmp_path):
     (tdir / "lagrangian" / "kinematicCloud" / "positions").unlink()
     c = read_cloud(tdir)
     assert {"coordinates", "cell", "tetFace", "tetPt"} <= set(c) and "positions" not in c
+
+
+def test_positions_ascii_label_beyond_int32(tmp_path, backend):
+    # an ASCII file from a label=64 build carries no arch: labels above 2^31 widen to int64
+    p = tmp_path / "positions"
+    hdr = fw.header("Cloud<basicKinematicMPPICParcel>", "positions", False)
+    p.write_bytes(hdr + b"2\n(\n(1 2 3) 4\n(5 6 7) 3000000000\n)\n" + fw.END)
+    _, cell = read_positions(p)
+    assert cell.dtype == np.int64 and cell.tolist() == [4, 3_000_000_000]
+    p.write_bytes(hdr + b"2\n(\n(1 2 3) 4\n(5 6 7) 8\n)\n" + fw.END)
+    assert read_positions(p)[1].dtype == np.int32

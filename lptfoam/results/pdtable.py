@@ -1,0 +1,170 @@
+"""Pieces of OpenFOAM ASCII lists parsed with pandas' C tokenizer.
+
+A piece is a run of whole lines of a list body and starts with its line break: ``\\n1.5\\n2.5``
+(scalars, labels), ``\\n(1 2 3)\\n(4 5 6)`` (vectors, tensors), ``\\n(x y z) c\\n(x y z) c``
+(Cloud records). Each function returns arrays or raises :class:`ParseFailed`, after which the
+caller parses the piece the careful way.
+
+pandas >= 3.1 reuses one C parser per thread in its own parallel ``read_csv``
+(``TextReader.load_buffer``); the same is done here when that interface exists and reads a
+probe correctly, which saves the construction of a reader and a DataFrame per piece (about a
+quarter of the time) and keeps most of the work outside the GIL. Otherwise every piece goes
+through the public ``pandas.read_csv``.
+"""
+
+from __future__ import annotations
+
+import io
+import threading
+from typing import Any
+
+import numpy as np
+
+__all__ = ["ParseFailed", "records", "table"]
+
+_PAREN_TO_SPACE = bytes.maketrans(b"()", b"  ")
+
+
+class ParseFailed(Exception):
+    """The fast path cannot read this piece (the careful path decides whether it is valid)."""
+
+
+# --------------------------------------------------------------------------------------------
+# one reusable parser per thread and layout
+
+
+class _Local(threading.local):
+    engines: dict[tuple, Any]
+
+    def __init__(self) -> None:
+        self.engines = {}
+
+
+_local = _Local()
+_reuse_ok: bool | None = None  # None: not probed yet
+
+
+def _new_engine(pd, options: dict[str, Any]):
+    from pandas.io.parsers.readers import TextFileReader
+
+    return TextFileReader(
+        io.BytesIO(b""), header=None, engine="c", na_filter=False, low_memory=False, **options
+    )
+
+
+def _engine_read(pd, key: tuple, options: dict[str, Any], data) -> dict[int, np.ndarray]:
+    """Columns of ``data`` (bytes or memoryview) by the thread's parser for ``key``."""
+    r = _local.engines.get(key)
+    if r is None:
+        r = _local.engines[key] = _new_engine(pd, options)
+    eng = r._engine
+    eng._reader.load_buffer(data)
+    eng._first_chunk = True  # a reused parser must not take an empty piece for the end
+    _, _, cols = eng.read()
+    return cols
+
+
+def _reuse(pd) -> bool:
+    """Whether the reusable parser exists in this pandas and reads a probe right."""
+    global _reuse_ok
+    if _reuse_ok is None:
+        try:
+            opts = {"delimiter": " ", "names": [0, 1], "dtype": np.float64}
+            got = [_engine_read(pd, ("probe",), opts, memoryview(b"1.5 2\n3 4e-3")) for _ in "ab"]
+            _local.engines.pop(("probe",), None)
+            _reuse_ok = all(
+                np.array_equal(g[0], [1.5, 3.0]) and np.array_equal(g[1], [2.0, 4e-3]) for g in got
+            )
+        except Exception:  # an older/newer pandas without this interface
+            _reuse_ok = False
+    return _reuse_ok
+
+
+def _columns(pd, key: tuple, options: dict[str, Any], data, skip: int, skip_lines: int):
+    """Columns by index: the reusable parser (``skip`` leading bytes dropped) if possible,
+    else ``pandas.read_csv`` (``skip_lines`` leading lines dropped)."""
+    try:
+        if _reuse(pd):
+            return _engine_read(pd, key, options, memoryview(data)[skip:])
+        kw = dict(options)
+        kw["sep"] = kw.pop("delimiter")
+        kw.pop("names", None)
+        df = pd.read_csv(
+            io.BytesIO(data), header=None, engine="c", na_filter=False, skiprows=skip_lines, **kw
+        )
+        return {c: df[c].to_numpy() for c in df.columns}
+    except Exception as e:  # ParserError, ValueError, OverflowError, EmptyDataError ...
+        raise ParseFailed(str(e)) from None
+
+
+# --------------------------------------------------------------------------------------------
+# layouts
+
+
+def table(pd, piece: bytes, ncomp: int, dtype) -> np.ndarray:
+    """``(rows, ncomp)`` values: one number per line (ncomp 1) or ``(a b c)`` per line.
+
+    Vectors: ``(`` ends a line and ``)`` starts a comment, so the text is parsed in place;
+    the piece's leading ``\\n(`` is skipped.
+    """
+    names = list(range(ncomp))
+    if ncomp == 1:
+        opts = {"delimiter": " ", "names": names, "dtype": dtype}
+        cols = _columns(pd, ("flat", np.dtype(dtype).str), opts, piece, 1, 0)
+    else:
+        if piece[:2] != b"\n(":
+            raise ParseFailed("not one '(' value per line")
+        opts = {
+            "delimiter": " ",
+            "names": names,
+            "dtype": dtype,
+            "lineterminator": "(",
+            "comment": ")",
+        }
+        cols = _columns(pd, ("vector", ncomp, np.dtype(dtype).str), opts, piece, 2, 1)
+    if sorted(cols) != names:
+        raise ParseFailed(f"{len(cols)} columns per line, expected {ncomp}")
+    out = np.empty((len(cols[0]), ncomp), dtype)
+    for c in names:
+        if cols[c].dtype != out.dtype:
+            raise ParseFailed(f"column {c} parsed as {cols[c].dtype}")
+        out[:, c] = cols[c]
+    return out
+
+
+def records(pd, piece: bytes, nscalar: int, nlabel: int) -> tuple[np.ndarray, np.ndarray]:
+    """Cloud records ``(s0 .. sk) l0 .. lm``, one per line.
+
+    The parentheses become spaces (a table lookup, no deletion), so a line reads
+    `` s0 .. sk  l0 .. lm``: fields 0 and nscalar + 1 are empty and skipped by ``usecols``.
+    With ``usecols`` pandas ignores surplus fields, so the layout is checked by counting
+    spaces: exactly nscalar + nlabel + 1 per record (OpenFOAM's layout); a line with an extra
+    field, two records on a line or doubled spaces raise.
+    """
+    text = piece.translate(_PAREN_TO_SPACE)
+    scal_cols = list(range(1, nscalar + 1))
+    lab_cols = list(range(nscalar + 2, nscalar + 2 + nlabel))
+    opts = {
+        "delimiter": " ",
+        "names": list(range(nscalar + nlabel + 2)),
+        "usecols": scal_cols + lab_cols,
+        "dtype": {c: np.float64 for c in scal_cols} | {c: np.int64 for c in lab_cols},
+    }
+    cols = _columns(pd, ("records", nscalar, nlabel), opts, text, 1 if text[:1] == b"\n" else 0, 0)
+    if sorted(cols) != scal_cols + lab_cols:
+        raise ParseFailed("not OpenFOAM's record layout")
+    rows = len(cols[scal_cols[0]])
+    spaces = np.count_nonzero(np.frombuffer(text, np.uint8) == 32)
+    if spaces != rows * (nscalar + nlabel + 1):
+        raise ParseFailed("not OpenFOAM's record layout")
+    scal = np.empty((rows, nscalar), np.float64)
+    lab = np.empty((rows, nlabel), np.int64)
+    for i, c in enumerate(scal_cols):
+        if cols[c].dtype != np.float64:
+            raise ParseFailed(f"record column {c} parsed as {cols[c].dtype}")
+        scal[:, i] = cols[c]
+    for i, c in enumerate(lab_cols):
+        if cols[c].dtype != np.int64:
+            raise ParseFailed(f"record label {c} parsed as {cols[c].dtype}")
+        lab[:, i] = cols[c]
+    return scal, lab
