@@ -5,6 +5,8 @@
    (``lptfoam sweep run -j 2``) against running the same 8 cases one after another: once as a
    plain in-process loop (``write_case`` + ``run_case`` + ``compute_metrics``, no sweep
    machinery) and once as ``lptfoam sweep run -j 1``. Target: >= 1.8x against the plain loop.
+   Beside it, the cores' own ceiling: one of the cases' solver alone, two copies at once, alone
+   again (``2 T_alone / T_pair``); no sweep can beat it, whatever its scheduling.
 2. ``slurm``: the same tiny cases through the Slurm backend and through the local backend, both
    2 at a time; the per-task overhead is the extra core-time per task,
    ``(T_slurm - T_local) * 2 / N``, plus the scheduler's latency (submission to first start).
@@ -107,6 +109,46 @@ def plain_loop(sweep: Path, dest: Path) -> float:
     return time.perf_counter() - t0
 
 
+def solver_ceiling(sweep: Path, dest: Path) -> dict[str, float]:
+    """What the cores give two solvers at once: one case's MPPICFoam alone, two copies of it
+    at the same time, alone again; ceiling = 2 T_alone / T_pair (2.0 on two idle, independent
+    cores; less when they share a physical core, caches or memory bandwidth)."""
+    from lptfoam.advisor.advise import advise
+    from lptfoam.case.writer import write_case
+    from lptfoam.run.openfoam import find_openfoam
+    from lptfoam.scene import parse_scene
+
+    spec = tomllib.loads(sweep.read_text())
+    base = tomllib.loads(COLUMN.read_text())
+    base["run"].update(end_time=spec["set"]["run.end_time"],
+                       write_interval=spec["set"]["run.write_interval"],
+                       parcel_budget=spec["set"]["run.parcel_budget"])  # fmt: skip
+    vfs = spec["axes"]["vf"]["values"]
+    base["injection"][0]["volume_fraction"] = vfs[len(vfs) // 2]
+    scene = parse_scene(base)
+    env = find_openfoam().env()
+    cases = []
+    for name in ("a", "b", "c", "d"):  # fresh copies: a finished case would not run again
+        case = write_case(scene, advise(scene), dest / name, force=True).path
+        subprocess.run(["blockMesh"], cwd=case, env=env, capture_output=True, check=True)
+        cases.append(case)
+
+    def solve(*which: Path) -> float:
+        t0 = time.perf_counter()
+        procs = [subprocess.Popen([scene_solver], cwd=c, env=env, stdout=subprocess.DEVNULL,
+                                  stderr=subprocess.DEVNULL) for c in which]  # fmt: skip
+        if any(p.wait() != 0 for p in procs):
+            raise SystemExit("solver failed in the ceiling measurement")
+        return time.perf_counter() - t0
+
+    scene_solver = advise(scene)["solver"]
+    alone = [solve(cases[0])]
+    pair = solve(cases[1], cases[2])
+    alone.append(solve(cases[3]))
+    t_alone = sum(alone) / 2
+    return {"alone_s": alone, "pair_s": pair, "ceiling": 2 * t_alone / pair}
+
+
 def bench_speedup(work: Path, repeat: int = 1) -> dict[str, float]:
     """Best of ``repeat`` alternating rounds (other work on the machine comes and goes)."""
     sweep = sweep_file(work / "speedup.toml", "bench-speedup", 0.25, 3000, 8)
@@ -129,16 +171,24 @@ def bench_speedup(work: Path, repeat: int = 1) -> dict[str, float]:
     with Store(work / "par" / "results.sqlite") as s:
         rows = s.rows()
     busy = sum(r["finished"] - r["started"] for r in rows)
+    ceil = solver_ceiling(sweep, work / "ceiling")
     out = {"cases": 8, "repeat": repeat, "plain_loop_s": t_loop, "sweep_j1_s": t_seq,
            "sweep_j2_s": t_par, "speedup_vs_loop": t_loop / t_par,
            "speedup_vs_j1": t_seq / t_par, "concurrency_j2": busy / pars[-1],
            "all_loop_s": loops, "all_j1_s": seqs, "all_j2_s": pars, "load_before": l0,
-           "load_after": load()}  # fmt: skip
+           "load_after": load(), "solver_ceiling": ceil["ceiling"],
+           "ceiling_alone_s": ceil["alone_s"], "ceiling_pair_s": ceil["pair_s"]}  # fmt: skip
     print(
         f"speed-up, 8 cases on 2 cores (best of {repeat}): plain loop {t_loop:.1f} s, "
         f"sweep -j 1 {t_seq:.1f} s, sweep -j 2 {t_par:.1f} s -> {out['speedup_vs_loop']:.2f}x "
         f"vs the loop, {out['speedup_vs_j1']:.2f}x vs -j 1 (target >= 1.8x); "
         f"{out['concurrency_j2']:.2f} cases running on average; load {l0} -> {load()}"
+    )
+    print(
+        f"  the cores' ceiling for two solvers at once: {ceil['ceiling']:.2f}x (one alone "
+        f"{ceil['alone_s'][0]:.1f} s / {ceil['alone_s'][1]:.1f} s, two at once "
+        f"{ceil['pair_s']:.1f} s); the sweep reaches {out['speedup_vs_loop'] / ceil['ceiling']:.0%}"
+        " of it against the loop"
     )
     return out
 
