@@ -614,7 +614,13 @@ def _mppic(scene: Scene, plan: Plan, force_names: list[str]) -> dict[str, Any]:
     if isinstance(stress, HarrisCrighton) and stress.eps is None:
         extra["eps"] = 1e-2 if packing == "implicit" else 1e-7
     limiter = m.correction_limiting or AbsoluteLimiting(type="absolute")
-    implicit = ImplicitPacking(apply_gravity="gravity" not in force_names)
+    # rhoMin floors the cell-averaged particle density, and cells without parcels take it:
+    # OpenFOAM's default of 1 gives them a gravity factor 1 - rho_c/rhoMin, -999 in water
+    # (the implicit alpha solve diverges in the first step) and -0.2 in air; the particles'
+    # own density makes the floor exact for a one-material cloud
+    implicit = ImplicitPacking(
+        apply_gravity="gravity" not in force_names, rho_min=scene.particles.density
+    )
     ts = m.time_scale or IsotropicTimeScale(type="isotropic")
     e = ts.e if ts.e is not None else scene.particles.restitution
     damping = m.damping or plan.get("damping", "none")

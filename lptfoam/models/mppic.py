@@ -53,7 +53,10 @@ class ImplicitPacking(_Packing):
     summary: ClassVar[str] = "implicit solve for the packed volume fraction (robust, dense beds)"
     example: ClassVar[dict] = {"model": {"packing": "implicit"}}
     alpha_min: Positive = Field(1e-4, description="smallest volume fraction treated [-]")
-    rho_min: Positive = Field(1.0, description="smallest particle density treated [kg/m3]")
+    rho_min: Positive = Field(
+        1.0, description="floor of the cell-averaged particle density [kg/m3]; lptfoam writes "
+        "the particles' density (cells without parcels take the floor in the gravity term)"
+    )
     apply_limiting: bool = Field(True, description="limit the correction velocity [-]")
     apply_gravity: bool = Field(
         True, description="gravity in the packing solve (off when 'gravity' is a force) [-]"
