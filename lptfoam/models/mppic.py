@@ -54,8 +54,9 @@ class ImplicitPacking(_Packing):
     example: ClassVar[dict] = {"model": {"packing": "implicit"}}
     alpha_min: Positive = Field(1e-4, description="smallest volume fraction treated [-]")
     rho_min: Positive = Field(
-        1.0, description="floor of the cell-averaged particle density [kg/m3]; lptfoam writes "
-        "the particles' density (cells without parcels take the floor in the gravity term)"
+        1.0,
+        description="floor of the cell-averaged particle density [kg/m3]; lptfoam writes "
+        "the particles' density (cells without parcels take the floor in the gravity term)",
     )
     apply_limiting: bool = Field(True, description="limit the correction velocity [-]")
     apply_gravity: bool = Field(
