@@ -304,17 +304,25 @@ def write_markdown(outcomes: list[Outcome], out: Path, meta: dict[str, Any]) -> 
 #: why a check is known not to pass (shown under "Not passing" when it fails)
 EXPLAIN = {
     "settling-front speed": (
-        "The suspension in MPPICFoam's 1 x 1 x N column does not settle as a uniform "
-        "suspension: within 0.1 s it breaks into dense and dilute slabs (alpha_p 0.05-0.5 "
-        "cell to cell, the carrier velocity alternating in sign), and the front then falls "
-        "at about half the closure's hindered velocity. It is not a parcel-count effect (the "
-        "particles-per-parcel study stays 45-58 % low from 3000 to 48000 parcels), nor the "
-        "isotropy model or gravity inside the implicit packing model (same speed without "
-        "either, tried by hand); explicit packing over-packs the bed. Not fixed by an advisor "
-        "constant: the cause is in MPPICFoam's dense-suspension dynamics in a one-cell-wide "
-        "column and needs its own investigation (a wider 3-D column, the packing stress). "
-        "Against Richardson-Zaki even a perfect run would sit at the edge: the closure "
-        "itself implies a hindered velocity about 10 % below R-Z at Re_t = 78."
+        "MPPICFoam's settling front in the 1 x 1 x N column falls well below the closure's "
+        "hindered velocity. Found and fixed: the implicit packing model gives cells without "
+        "parcels the density floor rhoMin in its gravity term deltaT (g & Sf) (1 - rho_c/rho); "
+        "with the tutorials' rhoMin = 1 that factor is -0.2 in air, which weakened gravity at "
+        "the top of the suspension (front 58 % slow), and -999 in water (the first alpha solve "
+        "raised SIGFPE). lptfoam now writes the particles' density: in a hand run of this case "
+        "the front rose from 0.35 to 0.50 m/s. What remains: the bulk falls at 0.6 m/s at "
+        "t = 0.1 s (still accelerating), then breaks into slabs (alpha_p 0.1-0.5 cell to "
+        "cell), slows to 0.2-0.4 m/s by 0.3 s, and parcels at the top are thrown upward: "
+        "concentration waves. A uniform suspension of heavy particles in a gas is unstable "
+        "(Jackson 1963; Anderson & Jackson 1968), a one-cell-wide column can only hold that "
+        "instability as horizontal slabs, and Richardson-Zaki correlates liquid systems. "
+        "The same column in water (1 mm beads, rho_p/rho_c = 2.5, hand run) has no such "
+        "collapse, but its front fitted over 0.6-2.4 s is 16 % above Richardson-Zaki and "
+        "32 % above WenYuDrag's hindered velocity. It is not a parcel-count effect, nor the "
+        "isotropy model or the averaging (same speed without either), and explicit packing "
+        "over-packs the bed. Next: a 3-D column wide enough for the instability to take its "
+        "real form. Against Richardson-Zaki even a perfect run would sit at the edge: the "
+        "closure itself implies a hindered velocity about 10 % below R-Z at Re_t = 78."
     ),
 }
 
