@@ -189,7 +189,7 @@ def generate(scene: str, out: str, force: bool) -> None:
 @click.option("--max-subcycles", type=click.IntRange(0), default=1000, show_default=True,
               help="Stop when collisions need more sub-cycles per step (0: no limit).")  # fmt: skip
 @click.option("--strict", is_flag=True,
-              help="Also fail (exit 1) on a warning (e.g. under-resolved particles).")  # fmt: skip
+              help="Also fail (exit 1) on a warning (an Euler step 1-10 tau_p long).")  # fmt: skip
 def run(target: str, out: str | None, force: bool, timeout: float | None,
         stall_timeout: float, no_report: bool, n_procs: int, resume: bool,
         courant_limit: float, max_subcycles: int, strict: bool) -> None:  # fmt: skip

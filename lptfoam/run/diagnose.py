@@ -895,7 +895,7 @@ def diagnose(
         if r > EULER_FAIL_RATIO:
             return out(
                 "under_resolved",
-                f"finished at {t_str}, but each time step is {r:.0f} particle response times"
+                f"finished at {t_str}, but each time step is {r:.3g} particle response times"
                 f" with Euler integration (limit {EULER_FAIL_RATIO:g})",
                 relax + ": particle transients (injection, acceleration, wall rebound) are"
                 " smeared over steps longer than they last",

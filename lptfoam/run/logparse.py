@@ -334,18 +334,28 @@ _SRC_LINE = re.compile(r"\s+at line \d+$")
 _SRC_FILE = re.compile(r"/\S+\.[CH]\b")
 
 
-def _fatal_ids(message: str, function: str | None, source: str | None) -> set[str]:
-    """Identifiers by which copies of one fatal error printed by several ranks match."""
-    ids = set()
+def _fatal_ids(message: str, function: str | None, source: str | None) -> dict[str, set[str]]:
+    """What copies of one fatal error printed by several ranks are matched on, by kind:
+    first message line ``m``, function ``f``, source file ``s`` (sets: merged copies keep
+    every variant that interleaving produced)."""
     first = message.split("\n", 1)[0].strip()
-    if first:
-        ids.add("m:" + first)
-    if function:
-        ids.add("f:" + function.strip())
-    m = _SRC_FILE.search(source or "")
-    if m:
-        ids.add("s:" + m.group(0))
-    return ids
+    src = _SRC_FILE.search(source or "")
+    return {
+        "m": {first} if first else set(),
+        "f": {function.strip()} if function else set(),
+        "s": {src.group(0)} if src else set(),
+    }
+
+
+def _same_fatal(a: dict[str, set[str]], b: dict[str, set[str]]) -> bool:
+    """Copies of one error: the same first message line or function; or the same source file
+    unless both the message and the function say otherwise (two errors of one file)."""
+    if a["m"] & b["m"] or a["f"] & b["f"]:
+        return True
+    if not a["s"] & b["s"]:
+        return False
+    differ = [bool(a[k]) and bool(b[k]) and not a[k] & b[k] for k in ("m", "f")]
+    return not all(differ)
 
 
 _EXITING = re.compile(r"^(FOAM (?:parallel run )?(?:exiting|aborting))\s*$")
@@ -430,8 +440,9 @@ class LogParser:
         # unprefixed lines belong to the rank that printed last
         self._fatals: dict[int | None, dict[str, Any]] = {}
         self._last_rank: int | None = None
-        self._fatal_seen: list[set[str]] = []  # identifiers of each distinct fatal error
-        self._fatal_key: set[str] | None = None  # identifiers of the block in summary.fatal
+        # identifiers of each distinct fatal error, and of the one in summary.fatal
+        self._fatal_seen: list[dict[str, set[str]]] = []
+        self._fatal_key: dict[str, set[str]] | None = None
         # warning block
         self._warn: dict[str, Any] | None = None
         # (message, function) -> (index in summary.warnings, {rank: count})
@@ -918,12 +929,13 @@ class LogParser:
             out.pop()
         message = "\n".join(out)
         # every rank prints the same error, and parallel output interleaves (even mid-line), so
-        # a copy is recognised by any one of: first message line, function, source file
+        # a copy is recognised by its first message line, function or source file (_same_fatal)
         key = _fatal_ids(message, f.get("function"), f.get("source"))
         kept = self._s.fatal
-        seen = next((ids for ids in self._fatal_seen if ids & key), None)
+        seen = next((ids for ids in self._fatal_seen if _same_fatal(ids, key)), None)
         if seen is not None:
-            seen |= key
+            for k, v in key.items():
+                seen[k] |= v
             # another rank's copy: prefer the master's (rank 0 prints the real file location,
             # the others "IOstream ... at line 0"); ranks may reach the pipe in any order
             if not (

@@ -46,7 +46,7 @@ from pathlib import Path
 from typing import Any
 
 from lptfoam.results.times import list_times
-from lptfoam.run.diagnose import Diagnosis, diagnose
+from lptfoam.run.diagnose import DOUBTED_KINDS, Diagnosis, diagnose
 from lptfoam.run.logparse import (
     LogParser,
     LogSummary,
@@ -1129,14 +1129,15 @@ def run_case(
         subcycles_stop=max_subcycles,
     )
     rec = steps[-1]
-    if parallel and rec.name == "reconstructPar" and rec.returncode != 0 and diag.ok:
+    finished = diag.ok or diag.kind in DOUBTED_KINDS  # a result, if a doubted one
+    if parallel and rec.name == "reconstructPar" and rec.returncode != 0 and finished:
         diag = dataclasses.replace(
             diag, ok=False, kind="fatal_error", severity="error",
             message=f"reconstructPar failed (exit {rec.returncode}); see log.reconstructPar",
             cause="the decomposed results could not be reconstructed",
             suggestion="see log.reconstructPar; the results are in processor*/",
         )  # fmt: skip
-    if diag.ok:
+    if finished:
         for name, cmd in plan.post:
             st = util(name, cmd, 3600)
             if st.returncode != 0:

@@ -403,7 +403,7 @@ def render_report(spec: dict[str, Any], a: dict[str, Any], counts: dict[str, int
         h.append(
             f"<tr class='{cls}'><td>{_fmt(r.get('idx'))}</td>"
             + "".join(f"<td>{_fmt(r['params'].get(p))}</td>" for p in params)
-            + f"<td>{esc(r['status'])}{' (' + esc(str(r.get('kind'))) + ')' if r['status'] == 'failed' else ''}</td>"  # noqa: E501
+            + f"<td>{esc(r['status'])}{_kind_note(r)}</td>"
             + "".join(f"<td>{_fmt(m.get(k))}</td>" for k in metrics)
             + (
                 f"<td>{_fmt(r.get('error'))}</td><td>{_fmt(r.get('cost'))}</td><td>{star}</td>"
@@ -439,3 +439,11 @@ def render_report(spec: dict[str, Any], a: dict[str, Any], counts: dict[str, int
         f"</title><style>{style}</style></head><body>{''.join(h)}"
         f"<p style='color:#888'>lptfoam sweep report, {stamp}</p></body></html>"
     )
+
+
+def _kind_note(row: dict) -> str:
+    """`` (kind)`` for a failed run or a doubted one (e.g. under_resolved), else nothing."""
+    kind = row.get("kind")
+    if row.get("status") == "failed" or (kind and kind != "success"):
+        return f" ({html.escape(str(kind))})"
+    return ""

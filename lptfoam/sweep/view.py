@@ -23,7 +23,11 @@ def case_line(row: dict[str, Any], done: int, total: int) -> str:
     wall = row.get("wall_time")
     took = f" in {wall:.1f} s" if isinstance(wall, int | float) else ""
     status = row.get("status")
-    what = "ok" if status == "ok" else f"FAILED ({row.get('kind')}: {one_line(row.get('message'))})"
+    kind = row.get("kind")
+    if status != "ok":
+        what = f"FAILED ({kind}: {one_line(row.get('message'))})"
+    else:
+        what = "ok" if kind in (None, "success") else f"ok ({kind}: {one_line(row.get('message'))})"
     return f"[{done}/{total}] {row['case_id']} ({params}): {what}{took}"
 
 

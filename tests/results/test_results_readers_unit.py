@@ -32,6 +32,7 @@ def backend(request, monkeypatch):
     else:
         monkeypatch.setattr(ff, "PANDAS_MIN_BYTES", 0)  # small test files too
         monkeypatch.setattr(pdtable, "_reuse_ok", False if request.param.endswith("csv") else None)
+        pdtable._local.engines.clear()  # no parser state carried between tests
     if request.param == "pandas-threads":
         monkeypatch.setattr(ff, "ASCII_CHUNK", 2048)
         monkeypatch.setattr(ff, "THREADS_MIN_BYTES", 0)

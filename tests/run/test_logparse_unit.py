@@ -396,3 +396,45 @@ def test_parallel_fatal_copies_garbled_mid_line(garble):
     s = parse_log(text)
     assert s.fatal_count == 1 and s.fatal.rank == 0 and s.fatal.line_start == 60
     assert s.fatal.source == f"{src} at line 49"
+
+
+def _two_rank_fatal(msg0: str, fn0: str, msg1: str, fn1: str, src: str) -> str:
+    block = (
+        "[{r}] --> FOAM FATAL ERROR: \n[{r}] {msg}\n[{r}] \n"
+        "[{r}]     From function {fn}\n[{r}]     in file {src} at line {line}.\n"
+        "[{r}] \nFOAM parallel run aborting\n[{r}] \n"
+    )
+    return (
+        header(nprocs=2)
+        + block.format(r=0, msg=msg0, fn=fn0, src=src, line=49)
+        + block.format(r=1, msg=msg1, fn=fn1, src=src, line=77)
+    )
+
+
+def test_parallel_fatal_copy_matched_by_source_only():
+    # rank 1's message lost and its function line garbled by rank 0's interleaved output: the
+    # source file is the only identifier left, and only the function contradicts it
+    src = "/build/src/lagrangian/PatchInteractionModelNew.C"
+    fn = "Foam::P::New(const dictionary&)"
+    garbled = "Foam::P::New(const dic[0] tionary&)"
+    s = parse_log(_two_rank_fatal("Unknown patchInteractionModel type x", fn, "", garbled, src))
+    assert s.fatal_count == 1 and s.fatal.rank == 0
+    assert s.fatal.message == "Unknown patchInteractionModel type x"
+    # message garbled as well: nothing tells it from two errors of one file, so it counts as
+    # two (never merge what may be distinct); the first one is kept
+    two = _two_rank_fatal("Unknown patchInteractionModel type x", fn,
+                          "Unknown patchInteraction[0] [0] ModelType", garbled, src)  # fmt: skip
+    s = parse_log(two)
+    assert s.fatal_count == 2 and s.fatal.message == "Unknown patchInteractionModel type x"
+
+
+def test_parallel_distinct_fatal_errors_of_one_source_file_stay_distinct():
+    # different message and different function, only the file in common: two errors
+    src = "/build/src/lagrangian/KinematicCloud.C"
+    text = _two_rank_fatal(
+        "Parcel lost at the wall", "Foam::K::move()",
+        "Cannot find the cell of a parcel", "Foam::K::locate()", src,
+    )  # fmt: skip
+    s = parse_log(text)
+    assert s.fatal_count == 2 and s.fatal.rank == 0
+    assert s.fatal.message == "Parcel lost at the wall"

@@ -133,3 +133,19 @@ def test_csv_export_has_params_metrics_and_errors(tmp_path):
     assert {"dt", "scheme", "v", "error", "cost", "status", "case_id"} <= set(rows[0])
     assert rows[6]["status"] == "failed" and rows[6]["error"] == ""
     assert float(rows[1]["error"]) == pytest.approx(0.004)
+
+
+def test_case_line_and_report_show_a_doubted_kind():
+    """An under-resolved run is kept as a result (status ok) but its kind stays visible."""
+    from lptfoam.sweep.analysis import _kind_note
+    from lptfoam.sweep.view import case_line
+
+    msg = "each time step is 38.9 particle response times"
+    row = {"case_id": "c1", "params": {"dt": 0.03}, "status": "ok", "wall_time": 1.0,
+           "kind": "under_resolved", "message": msg}  # fmt: skip
+    assert "ok (under_resolved: each time step is 38.9" in case_line(row, 1, 2)
+    assert _kind_note(row) == " (under_resolved)"
+    clean = {**row, "kind": "success", "message": "finished"}
+    assert case_line(clean, 1, 2).endswith("): ok in 1.0 s") and _kind_note(clean) == ""
+    failed = {**row, "status": "failed", "kind": "divergence", "message": "Courant 1e9"}
+    assert "FAILED (divergence: Courant 1e9)" in case_line(failed, 2, 2)
