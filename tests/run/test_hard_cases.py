@@ -71,7 +71,7 @@ def test_euler_far_above_tau_p_fails_and_analytical_is_clean(tmp_path, of_env):
     rc, out, rec = lptfoam_run(euler, "--timeout", "120")
     d = rec["diagnosis"]
     assert rc == 1 and not d["ok"] and d["kind"] == "under_resolved", out
-    assert "39 particle response times with Euler" in d["message"]
+    assert "38.9 particle response times with Euler" in d["message"]
     # implicit Euler: slip kept 1/(1 + 38.9) = 0.025 per step against exp(-38.9) = 1.3e-17
     assert "1/(1+38.9) = 0.025" in d["cause"] and "exp(-38.9) = 1.3e-17" in d["cause"]
     assert "analytical" in d["suggestion"] and "delta_t <= 7e-4 s" in d["suggestion"]
