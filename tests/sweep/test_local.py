@@ -181,19 +181,21 @@ def test_sigkill_everything_then_resume_reruns_the_interrupted(tmp_path, of_env)
     finally:
         orch.send_signal(signal.SIGKILL)
         orch.wait()
-    running = [r for r in rows if r["status"] == "running"]
+    # read again: the orchestrator may have started a case between the snapshot and the kill
+    running = [r for r in _rows(out) if r["status"] == "running"]
     for r in running:  # the workers we started, by pid
-        with contextlib.suppress(ProcessLookupError):
+        with contextlib.suppress(ProcessLookupError, TypeError, ValueError):
             os.kill(int(r["pid"]), signal.SIGKILL)
     for pid in _descendants_in(out):  # their solvers (own sessions), by pid
         with contextlib.suppress(ProcessLookupError):
             os.kill(pid, signal.SIGKILL)
     time.sleep(0.5)
-    interrupted = set()
-    for r in running:
-        st = json.loads((Path(r["case_path"]) / "status.json").read_text())
-        if st["status"] == "running":  # killed mid-run (not just after it finished)
-            interrupted.add(r["case_id"])
+    # killed mid-run (not just after it finished): the store or the case's own status file
+    # still says running
+    interrupted = {r["case_id"] for r in _rows(out) if r["status"] == "running"}
+    for st_file in (out / "cases").glob("*/status.json"):
+        if json.loads(st_file.read_text())["status"] == "running":
+            interrupted.add(st_file.parent.name)
     assert interrupted
     rows, _ = _finish_and_check(sweep, out, 6)
     attempts = {r["case_id"]: r["attempts"] for r in rows}
