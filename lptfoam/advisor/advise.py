@@ -23,6 +23,10 @@ ICO = "icoUncoupledKinematicParcelFoam"
 DENSE_MIN = 0.1  # regime.tracking_approach: DPM below, MPPIC above (Fluent DPM limit)
 PARCEL_COURANT = 0.2
 DEFAULT_ALPHA_PACKED = 0.6
+#: Harris-Crighton pSolid of OpenFOAM's MPPICFoam column tutorial [Pa], tested there for a bed
+#: of buoyant weight per floor area BED_STRESS_REF (0.06 m of glass, 2526 kg/m3, in air)
+P_SOLID_REF = 10.0
+BED_STRESS_REF = 1486.0
 #: virtual mass and pressure-gradient forces scale as rho_f / rho_p relative to inertia
 LIGHT_FORCE_RATIO = 0.01
 #: Saffman lift / Stokes drag = 1.615 d sqrt(rho G / mu) / (3 pi) = 0.171 sqrt(Re_G)
@@ -32,6 +36,13 @@ DISPERSION_STOKES_MAX = 10.0
 MAX_SUBCYCLES = 200
 COLLISION_STEPS = 12
 ANALYTICAL_DT_RATIO = 0.1
+#: largest dt / tau_v with the virtual-mass and pressure-gradient forces in a dense (MPPIC)
+#: cloud: OpenFOAM evaluates their carrier acceleration DUc/Dt once per step (explicit), and in
+#: a dense suspension the carrier's acceleration follows the cloud's. Measured, MPPICFoam water
+#: column of 1 mm glass beads (rho_f/rho_p = 0.4): 0.4 tau_v hung in particle tracking at
+#: t = 0.83 s, 0.2 and 0.1 tau_v ran to 1.5 s (tests/integration/test_liquid_mppic.py).
+#: Dilute clouds (DPMFoam) barely move the carrier and are not restricted.
+ADDED_MASS_DT_RATIO = 0.2
 
 SRC_VM = (
     "Crowe et al., Multiphase Flows with Droplets and Particles (2011), ch. 4: added mass "
@@ -143,6 +154,31 @@ def _comparable(law: drag_laws.DragLaw, re: float, alpha_c: float) -> float:
     """Drag-only factor F_D / (3 pi mu d slip), undoing OpenFOAM's 1/alpha_c convention."""
     f = float(law.drag_factor(re, alpha_c))
     return f * alpha_c if law.includes_pressure_gradient else f
+
+
+def _choose_p_solid(scene: Scene, plan: Plan) -> None:
+    """pSolid of the implicit packing's particle stress, scaled with the settled bed's weight.
+
+    The stress has to carry the bed: sigma = (rho_p - rho_f) g V_p / A_floor at its foot. The
+    tutorial's 10 Pa carries its 1486 Pa bed at alpha_packed; a 1 mm glass bed in water of
+    3593 Pa over-packed to alpha 0.69 with 10 Pa and stayed at 0.608 with 24 Pa (10 Pa x
+    3593/1486), 0.576 with 50 Pa, 0.43 with 1000 Pa (lptfoam's runs, 1 x 1 x 120 column).
+    """
+    f, p = scene.fluid, scene.particles
+    g = scene.gravity_magnitude
+    ext = scene.domain.extent
+    height = sum(abs(e * c) for e, c in zip(ext, f.gravity, strict=True)) / g if g > 0 else 0.0
+    sigma = abs(p.density - f.density) * g * plan.q("mean_volume_fraction") * height
+    p_solid = max(P_SOLID_REF, P_SOLID_REF * sigma / BED_STRESS_REF)
+    user = None
+    stress = scene.model.particle_stress
+    if stress is not None and getattr(stress, "p_solid", None) is not None:
+        user = stress.p_solid
+    _decide(plan, "p_solid", float(f"{p_solid:.3g}"), user,
+            f"settled bed weight per floor area {sigma:.4g} Pa: the tutorial's {P_SOLID_REF:g} Pa "
+            f"carries {BED_STRESS_REF:g} Pa; scaled with the bed, never below it",
+            basis="bed stress", basis_value=sigma, threshold=f"{BED_STRESS_REF:g} Pa",
+            source="OpenFOAM MPPICFoam column tutorial; lptfoam's water-column runs")  # fmt: skip
 
 
 def _choose_drag(scene: Scene, plan: Plan, solver: str) -> None:
@@ -317,6 +353,8 @@ def advise(scene: Scene) -> Plan:
     if alpha > plan["alpha_packed"]:
         plan.warnings.append(Warning_("packing", f"initial alpha_p {alpha:.3g} is above "
                                       f"alpha_packed {plan['alpha_packed']}"))  # fmt: skip
+    if plan["packing"] == "implicit":
+        _choose_p_solid(scene, plan)
     dense_mppic = plan["packing"] != "none"
     iso = "stochastic" if dense_mppic and m.averaging != "moment" else "none"
     _decide(plan, "isotropy", iso, m.isotropy,
@@ -478,6 +516,11 @@ def _choose_time_step(scene: Scene, plan: Plan) -> None:
     tau_v = plan.q("relaxation_time")
     dt_courant = PARCEL_COURANT * dx / u_ref
     limits = {"parcel Courant": dt_courant, "write interval / 5": scene.run.write_every / 5}
+    explicit = {"pressureGradient", "virtualMass"} & set(_force_names(plan))
+    if explicit and plan["solver"] == "MPPICFoam":  # dense: the carrier feels the cloud
+        limits[f"{'/'.join(sorted(explicit))} dt <= {ADDED_MASS_DT_RATIO} tau_v"] = (
+            ADDED_MASS_DT_RATIO * tau_v
+        )
     if plan["collisions"] != "none":
         limits[f"collision sub-cycles <= {MAX_SUBCYCLES}"] = _collision_parameters(
             scene, plan, dt_courant
@@ -491,8 +534,11 @@ def _choose_time_step(scene: Scene, plan: Plan) -> None:
     _decide(plan, "time_step", dt, user_dt,
             "smallest of " + ", ".join(f"{k} {v:.3g} s" for k, v in limits.items())
             + f"; {steps_per_write} steps per write interval",
-            basis=limiting, basis_value=limits[limiting], threshold=f"Co <= {PARCEL_COURANT}",
-            source="parcel Courant number; OpenFOAM collision sub-cycling")  # fmt: skip
+            basis=limiting, basis_value=limits[limiting],
+            threshold=f"dt <= {ADDED_MASS_DT_RATIO} tau_v" if "tau_v" in limiting
+            else f"Co <= {PARCEL_COURANT}",
+            source="parcel Courant number; OpenFOAM collision sub-cycling; explicit DUc/Dt "
+                   "of virtual mass and pressure gradient (measured bound)")  # fmt: skip
     dt = plan["time_step"]
     if plan["collisions"] != "none":
         _collision_parameters(scene, plan, dt)  # sub-cycle count at the chosen step
@@ -510,6 +556,11 @@ def _choose_time_step(scene: Scene, plan: Plan) -> None:
                                       "velocity relaxation is under-resolved"))  # fmt: skip
     _decide(plan, "max_co", 0.3, None, "parcel Courant limit for OpenFOAM's parcel sub-stepping",
             source="OpenFOAM solution.maxCo")  # fmt: skip
+
+
+def _force_names(plan: Plan) -> list[str]:
+    """The particle forces of the plan, as OpenFOAM type names."""
+    return [f if isinstance(f, str) else getattr(f, "type", str(f)) for f in plan["forces"]]
 
 
 def _warn_limits(scene: Scene, plan: Plan) -> None:

@@ -604,7 +604,10 @@ def _mppic(scene: Scene, plan: Plan, force_names: list[str]) -> dict[str, Any]:
     stress = m.particle_stress
     if stress is None:
         name = plan.get("particle_stress", "HarrisCrighton")
-        stress = registry.get("particleStress", name).model_validate({"type": name})
+        params: dict[str, Any] = {"type": name}
+        if name == "HarrisCrighton" and plan.get("p_solid") is not None:
+            params["p_solid"] = plan["p_solid"]  # the advisor's bed-weight scaling
+        stress = registry.get("particleStress", name).model_validate(params)
     if packing == "implicit" and stress.of_type == "Lun":
         raise ValueError(
             "particle_stress Lun with implicit packing: OpenFOAM aborts (Lun::dTaudTheta is "

@@ -165,3 +165,27 @@ def test_every_decision_carries_a_reason():
         plan = plan_for(name)
         for d in plan.decisions.values():
             assert d.reason, (name, d.key)
+
+
+def test_p_solid_scales_with_the_bed_weight():
+    # the tutorial's own column: 0.3 x 0.2 m of glass in air over the floor,
+    # (2526 - 1.2) 9.81 0.06 = 1486.3 Pa -> the tutorial's 10 Pa
+    plan = plan_for("settling-column")
+    assert plan["p_solid"] == pytest.approx(10.0)
+    d = plan.decisions["p_solid"]
+    assert d.basis_value == pytest.approx((2526 - 1.2) * 9.81 * 0.06, rel=1e-6)
+    # four times the particle volume (fill 0.8 of a 0.9 m column at 0.3): four times the stress
+    tall = plan_for("settling-column", domain__size=[0.0184, 0.0184, 0.9],
+                    injection=[{**scene_data("settling-column")["injection"][0],
+                                "region": {"min": [-0.0092, -0.0092, 0.0],
+                                           "max": [0.0092, 0.0092, 0.8]}}])  # fmt: skip
+    assert tall["p_solid"] == pytest.approx(10.0 * (2526 - 1.2) * 9.81 * 0.24 / 1486, rel=1e-2)
+    # a shallower bed keeps the tutorial's value (never below it), and a user's stress wins
+    inj = scene_data("settling-column")["injection"][0]
+    upper = {**inj["region"], "min": [-0.0092, -0.0092, 0.2]}  # 0.1 m of fill, not 0.2 m
+    half = plan_for("settling-column", injection=[{**inj, "region": upper}])
+    assert half.decisions["p_solid"].basis_value == pytest.approx(d.basis_value / 2, rel=1e-6)
+    assert half["p_solid"] == pytest.approx(10.0)
+    user = plan_for("settling-column",
+                    model__particle_stress={"type": "HarrisCrighton", "p_solid": 3.0})  # fmt: skip
+    assert user["p_solid"] == 3.0 and user.decisions["p_solid"].overridden

@@ -47,3 +47,27 @@ def test_water_column_runs_with_implicit_packing(tmp_path, of_env):
         last.mass_in_system, result.summary.records[0].mass_in_system, rel_tol=1e-9
     )
     assert result.summary.last_time == pytest.approx(0.05)
+
+
+def test_tall_water_column_runs_past_the_tracking_hang(tmp_path, of_env):
+    """With virtual mass and pressure gradient (rho_f/rho_p = 0.4) the advisor caps dt at
+    0.2 tau_v: at its earlier 0.4 tau_v (dt = 10 ms) this column hung in particle tracking
+    at t = 0.83 s (the runner reported a stall); capped, it runs on to 1 s. Its bed (3593 Pa
+    of buoyant weight per floor area) over-packed to alpha 0.69 with the tutorial's pSolid of
+    10 Pa; scaled with the bed (24 Pa) it stays within the packing margin."""
+    data = water_column(1.0)
+    data["domain"] = {**data["domain"], "size": [0.0184, 0.0184, 0.9], "cells": [1, 1, 120]}
+    inj = dict(data["injection"][0])
+    inj["region"] = {"min": [-0.0092, -0.0092, 0.0], "max": [0.0092, 0.0092, 0.8]}
+    data["injection"] = [inj]
+    scene = parse_scene(data, "tall-water-column")
+    plan = advise(scene)
+    assert {"pressureGradient", "virtualMass"} <= set(plan["forces"])
+    tau_v = plan.q("relaxation_time")
+    assert plan["time_step"] <= 0.2 * tau_v * (1 + 1e-9) < 0.01
+    # sigma = (2526 - 1000) 9.81 (0.3 x 0.8 m) = 3593 Pa -> 10 Pa x 3593 / 1486
+    assert plan["p_solid"] == pytest.approx(10 * 3593 / 1486, rel=0.01)
+    case = write_case(scene, plan, tmp_path / "tall").path
+    result = run_case(case, timeout=240, stall_timeout=60)
+    assert result.ok, result.diagnosis
+    assert result.summary.last_time == pytest.approx(1.0)
