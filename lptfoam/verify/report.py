@@ -305,11 +305,13 @@ def write_markdown(outcomes: list[Outcome], out: Path, meta: dict[str, Any]) -> 
 EXPLAIN = {
     "settling-front speed": (
         "MPPICFoam's settling front in the 1 x 1 x N column falls far below the closure's "
-        "hindered velocity, and scatters between runs of one set-up: 0.21 and 0.50 m/s for "
-        "the default (1916 particles per parcel) in two runs, 0.59 and 0.53 m/s at 479 and "
-        "120 particles per parcel, against 0.83 m/s (the stochastic isotropy model draws new "
-        "random numbers each run). Found and fixed on the way: the implicit packing model "
-        "gives cells without parcels the density floor rhoMin in its gravity term "
+        "hindered velocity of 0.83 m/s, and scatters between runs of one set-up (the "
+        "stochastic isotropy model draws new random numbers each run): 0.21, 0.50 and 0.42 "
+        "m/s for the default (1916 particles per parcel) in three runs, 0.41-0.59 m/s at 479 "
+        "and 120 particles per parcel. The last of those runs has pSolid scaled with the bed "
+        "(40 Pa, the advisor's rule since), the others the tutorial's 10 Pa: inside the "
+        "scatter. Found and fixed on the way: the implicit packing model gives cells without "
+        "parcels the density floor rhoMin in its gravity term "
         "deltaT (g & Sf) (1 - rho_c/rho); with the tutorials' rhoMin = 1 that factor is -0.2 "
         "in air and -999 in water (the first alpha solve raised SIGFPE); lptfoam now writes "
         "the particles' density. Its effect on this front is inside the scatter (0.35 m/s "
