@@ -15,26 +15,66 @@ inconsistent files raise :class:`FoamReadError`.  pandas, when installed, speeds
 parsing ~2.5x (imported lazily; optional).
 """
 
-from .fields import read_internal_field
-from .foamfile import FoamReadError, read_header
-from .lagrangian import (
-    RaggedField,
-    list_clouds,
-    read_barycentric,
-    read_cloud,
-    read_cloud_decomposed,
-    read_cloud_field,
-    read_cloud_properties,
-    read_positions,
-)
-from .mesh import Mesh, read_mesh
-from .times import (
-    is_decomposed,
-    latest_time,
-    list_processor_dirs,
-    list_processor_times,
-    list_times,
-)
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
+#: public name -> submodule; imported on first use (PEP 562), so that ``lptfoam.results.times``
+#: (used by the runner before the solver starts) does not pull in numpy
+_WHERE = {
+    "read_internal_field": "fields",
+    "FoamReadError": "foamfile",
+    "read_header": "foamfile",
+    "RaggedField": "lagrangian",
+    "list_clouds": "lagrangian",
+    "read_barycentric": "lagrangian",
+    "read_cloud": "lagrangian",
+    "read_cloud_decomposed": "lagrangian",
+    "read_cloud_field": "lagrangian",
+    "read_cloud_properties": "lagrangian",
+    "read_positions": "lagrangian",
+    "Mesh": "mesh",
+    "read_mesh": "mesh",
+    "is_decomposed": "times",
+    "latest_time": "times",
+    "list_processor_dirs": "times",
+    "list_processor_times": "times",
+    "list_times": "times",
+}
+
+if TYPE_CHECKING:  # for type checkers and IDEs: the eager imports
+    from .fields import read_internal_field
+    from .foamfile import FoamReadError, read_header
+    from .lagrangian import (
+        RaggedField,
+        list_clouds,
+        read_barycentric,
+        read_cloud,
+        read_cloud_decomposed,
+        read_cloud_field,
+        read_cloud_properties,
+        read_positions,
+    )
+    from .mesh import Mesh, read_mesh
+    from .times import (
+        is_decomposed,
+        latest_time,
+        list_processor_dirs,
+        list_processor_times,
+        list_times,
+    )
+
+
+def __getattr__(name: str) -> Any:
+    if name in _WHERE:
+        value = getattr(import_module(f".{_WHERE[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_WHERE))
+
 
 __all__ = [
     "FoamReadError",

@@ -36,7 +36,7 @@ import re
 import signal as _signal
 from collections import deque
 from collections.abc import Iterable
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -324,6 +324,7 @@ _DASH = re.compile(rf"^\s+- (.+?)\s+= ({_NUM}),? ?({_NUM})?\s*$")
 _CONT = re.compile(rf"^time step continuity errors : sum local = ({_NUM})")
 _SOLVING = re.compile(r"^Solving (\S+) cloud ")
 _NANINF = re.compile(r"(?<![\w.])[-+]?(?:nan|inf)(?![\w.])")
+_RANK_ANYWHERE = re.compile(r"\[\d{1,5}\] ")
 _FATAL = re.compile(r"--> FOAM FATAL (IO )?ERROR\s*:?\s*(.*)$")
 _WARNING = re.compile(r"--> FOAM Warning\s*:?\s*(.*)$")
 _FILELOC = re.compile(r"^\s*file:\s*(.+?)\s+(?:from line (\d+) to line (\d+)|at line (\d+))\.?\s*$")
@@ -345,6 +346,23 @@ def _fatal_ids(message: str, function: str | None, source: str | None) -> dict[s
         "f": {function.strip()} if function else set(),
         "s": {src.group(0)} if src else set(),
     }
+
+
+def _merge_fatal(a: FatalError, b: FatalError) -> FatalError:
+    """Two ranks' copies of one error as one: the master's (lowest rank: it prints the real
+    file location, the others "IOstream ... at line 0"), with what interleaving cost it taken
+    from the other copy (an empty or garbled message, a lost function or source line)."""
+    rank = lambda e: -1 if e.rank is None else e.rank  # noqa: E731
+    master, other = (a, b) if rank(a) <= rank(b) else (b, a)
+    msg = master.message
+    if (not msg or "--> FOAM" in msg) and other.message and "--> FOAM" not in other.message:
+        msg = other.message
+    return replace(
+        master,
+        message=msg,
+        function=master.function or other.function,
+        source=master.source or other.source,
+    )
 
 
 def _same_fatal(a: dict[str, set[str]], b: dict[str, set[str]]) -> bool:
@@ -554,8 +572,21 @@ class LogParser:
 
     # -- internals -------------------------------------------------------------------------
     def _feed1(self, raw: str) -> StepRecord | None:
+        self._s.n_lines += 1
+        if (self._s.n_procs or 1) > 1 and "] " in raw:
+            # ranks write to one pipe and MPI interleaves even inside lines: "...Ostream&)[0]
+            # --> FOAM FATAL IO ERROR", "[1] [0] Unknown ...": each rank prefix after the start
+            # of the line begins that rank's own line
+            cuts = [m.start() for m in _RANK_ANYWHERE.finditer(raw) if m.start() > 0]
+            if cuts:
+                rec = None
+                for a, b in zip([0, *cuts], [*cuts, len(raw)], strict=True):
+                    rec = self._feed_part(raw[a:b]) or rec
+                return rec
+        return self._feed_part(raw)
+
+    def _feed_part(self, raw: str) -> StepRecord | None:
         s = self._s
-        s.n_lines += 1
         line = raw.rstrip("\r\n")
         if len(line) > _MAX_LINE:
             line = line[:_MAX_LINE]
@@ -933,28 +964,8 @@ class LogParser:
         key = _fatal_ids(message, f.get("function"), f.get("source"))
         kept = self._s.fatal
         seen = next((ids for ids in self._fatal_seen if _same_fatal(ids, key)), None)
-        if seen is not None:
-            for k, v in key.items():
-                seen[k] |= v
-            # another rank's copy: prefer the master's (rank 0 prints the real file location,
-            # the others "IOstream ... at line 0"); ranks may reach the pipe in any order
-            if not (
-                seen is self._fatal_key
-                and kept is not None
-                and kept.rank is not None
-                and f["rank"] is not None
-                and f["rank"] < kept.rank
-            ):
-                return
-            key = seen
-        else:
-            self._fatal_seen.append(key)
-            self._s.fatal_count += 1
-            if kept is not None:  # keep the first distinct error
-                return
-        self._fatal_key = key
         file, scope = _split_scope(f.get("file"))
-        self._s.fatal = FatalError(
+        block = FatalError(
             io=f["io"],
             message=message,
             file=file,
@@ -965,6 +976,17 @@ class LogParser:
             source=f.get("source"),
             rank=f["rank"],
         )
+        if seen is not None:
+            for k, v in key.items():
+                seen[k] |= v
+            if seen is self._fatal_key and kept is not None:  # another rank's copy of it
+                self._s.fatal = _merge_fatal(kept, block)
+            return
+        self._fatal_seen.append(key)
+        self._s.fatal_count += 1
+        if kept is None:  # keep the first distinct error
+            self._fatal_key = key
+            self._s.fatal = block
 
     # warnings ---------------------------------------------------------------------------------
     def _close_warning(self) -> None:

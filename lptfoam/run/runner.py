@@ -253,6 +253,18 @@ def _pdeathsig() -> Callable[[], None] | None:
 _PREEXEC = _pdeathsig() if os.name == "posix" and os.uname().sysname == "Linux" else None
 
 
+def _preload_post_run() -> None:
+    """Import the readers of the post-run checks (numpy among them) on a background thread
+    while the solver runs, instead of after it (~0.1 s of wall time per run)."""
+
+    def load() -> None:
+        with contextlib.suppress(Exception):  # the checks import them again, and report
+            import lptfoam.results.fields
+            import lptfoam.results.lagrangian  # noqa: F401
+
+    threading.Thread(target=load, name="lptfoam-preload", daemon=True).start()
+
+
 def run_step(
     name: str,
     command: Sequence[str],
@@ -1072,6 +1084,7 @@ def run_case(
             )
             event("note", text=notes[-1])
     event("step_start", name=log_name, command=command, solver=True)
+    _preload_post_run()
     try:
         step = run_step(log_name, command, case, env, timeout=timeout,
                         stall_timeout=stall_timeout, on_line=on_line,

@@ -438,3 +438,37 @@ def test_parallel_distinct_fatal_errors_of_one_source_file_stay_distinct():
     s = parse_log(text)
     assert s.fatal_count == 2 and s.fatal.rank == 0
     assert s.fatal.message == "Parcel lost at the wall"
+
+
+_R0 = (
+    "[0] Unknown patchInteractionModel type x\n\nValid patchInteractionModel types :\n"
+    "5(localInteraction none)\n[0] \n"
+    "[0] file: /c/constant/kinematicCloudProperties.subModels from line 60 to line 181.\n"
+    "[0] \n[0]     From function Foam::P::New(const dictionary&)\n"
+    "[0]     in file /build/src/PatchInteractionModelNew.C at line 49.\n[0] \n"
+    "FOAM parallel run aborting\n[0] \n"
+)
+_R1 = (
+    "[1] --> FOAM FATAL IO ERROR: \n[1] Unknown patchInteractionModel type x\n\n"
+    "Valid patchInteractionModel types :\n5(localInteraction none)\n[1] \n"
+    "[1] file: IOstream.subModels at line 0.\n[1] \n"
+    "[1]     From function Foam::P::New(const dictionary&)\n"
+    "[1]     in file /build/src/PatchInteractionModelNew.C at line 49.\n[1] \n"
+    "FOAM parallel run aborting\n[1] \n"
+)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        # real 2-rank v1912 logs: rank 0's header inside rank 1's stack-trace line
+        _R1 + "[1] #0  Foam::error::printStack(Foam::Ostream&)[0] --> FOAM FATAL IO ERROR:\n" + _R0,
+        # rank 1's lone prefix in front of rank 0's first message line
+        "[0] --> FOAM FATAL IO ERROR: \n[1] " + _R0 + _R1,
+    ],
+    ids=["header-inside-stack-line", "prefix-before-message"],
+)
+def test_parallel_fatal_embedded_rank_prefixes(text):
+    s = parse_log(header(nprocs=2) + text)
+    assert s.fatal_count == 1 and s.fatal.rank == 0 and s.fatal.line_start == 60
+    assert s.fatal.message.startswith("Unknown patchInteractionModel type x")
