@@ -268,10 +268,9 @@ def test_parallel_prefixed_fatal(parallel_bad_dict):
     r = parallel_bad_dict
     text = r.text
     assert r.returncode != 0
-    # both ranks print it; their output interleaves, so a prefix may be glued to another's
-    # ("[1] [0] --> FOAM FATAL IO ERROR")
-    assert "[0] --> FOAM FATAL IO ERROR" in text
-    assert re.search(r"\[1\] (?:\[\d\] )?--> FOAM FATAL IO ERROR", text)
+    # both ranks print it, with their "[r] " prefixes (which interleaving may glue, double or
+    # drop: "[1] [0] --> FOAM ...", "[1] --> FOAM FATAL IO ERROR: --> FOAM FATAL IO ERROR:")
+    assert text.count("FOAM FATAL IO ERROR") >= 2 and re.search(r"^\[1\] ", text, re.M)
     s = r.summary
     # How the two ranks' copies interleave changes from run to run, even inside lines (in 70
     # runs on 2 cores: a rank's header glued to the other's, prefixes lost or doubled). The
