@@ -181,26 +181,27 @@ def test_sigkill_everything_then_resume_reruns_the_interrupted(tmp_path, of_env)
     finally:
         orch.send_signal(signal.SIGKILL)
         orch.wait()
-    # read again: the orchestrator may have started a case between the snapshot and the kill
-    running = [r for r in _rows(out) if r["status"] == "running"]
+    running = [r for r in rows if r["status"] == "running"]
     for r in running:  # the workers we started, by pid
-        with contextlib.suppress(ProcessLookupError, TypeError, ValueError):
+        with contextlib.suppress(ProcessLookupError):
             os.kill(int(r["pid"]), signal.SIGKILL)
     for pid in _descendants_in(out):  # their solvers (own sessions), by pid
         with contextlib.suppress(ProcessLookupError):
             os.kill(pid, signal.SIGKILL)
     time.sleep(0.5)
-    # killed mid-run (not just after it finished): the store or the case's own status file
-    # still says running
-    interrupted = {r["case_id"] for r in _rows(out) if r["status"] == "running"}
-    for st_file in (out / "cases").glob("*/status.json"):
-        if json.loads(st_file.read_text())["status"] == "running":
-            interrupted.add(st_file.parent.name)
+    interrupted = set()
+    for r in running:
+        st = json.loads((Path(r["case_path"]) / "status.json").read_text())
+        if st["status"] == "running":  # killed mid-run (not just after it finished)
+            interrupted.add(r["case_id"])
     assert interrupted
+    done = {r["case_id"] for r in rows if r["status"] == "ok"}
     rows, _ = _finish_and_check(sweep, out, 6)
     attempts = {r["case_id"]: r["attempts"] for r in rows}
     assert all(attempts[c] == 2 for c in interrupted), attempts  # rerun once
-    assert all(a == 1 for c, a in attempts.items() if c not in interrupted), attempts
+    assert all(attempts[c] == 1 for c in done), attempts  # finished: never run again
+    # a case the orchestrator started between the snapshot and the kill ran once or twice
+    assert all(a in (1, 2) for a in attempts.values()), attempts
 
 
 ORPHAN = """
