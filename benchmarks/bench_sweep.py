@@ -83,6 +83,16 @@ def cli(*args: str) -> tuple[float, subprocess.CompletedProcess[str]]:
     return dt, p
 
 
+def base_scene(sweep: Path) -> tuple[dict, dict]:
+    """The sweep file and the column scene with the sweep's fixed run settings."""
+    spec = tomllib.loads(sweep.read_text())
+    base = tomllib.loads(COLUMN.read_text())
+    base["run"].update(end_time=spec["set"]["run.end_time"],
+                       write_interval=spec["set"]["run.write_interval"],
+                       parcel_budget=spec["set"]["run.parcel_budget"])  # fmt: skip
+    return spec, base
+
+
 def plain_loop(sweep: Path, dest: Path) -> float:
     """The cases one after another in one process: no workers, no store, no status files."""
     from lptfoam.advisor.advise import advise
@@ -92,11 +102,7 @@ def plain_loop(sweep: Path, dest: Path) -> float:
     from lptfoam.run.runner import run_case
     from lptfoam.scene import parse_scene
 
-    spec = tomllib.loads(sweep.read_text())
-    base = tomllib.loads(COLUMN.read_text())
-    base["run"].update(end_time=spec["set"]["run.end_time"],
-                       write_interval=spec["set"]["run.write_interval"],
-                       parcel_budget=spec["set"]["run.parcel_budget"])  # fmt: skip
+    spec, base = base_scene(sweep)
     t0 = time.perf_counter()
     for i, vf in enumerate(spec["axes"]["vf"]["values"]):
         base["injection"][0]["volume_fraction"] = vf
@@ -118,11 +124,7 @@ def solver_ceiling(sweep: Path, dest: Path) -> dict[str, float]:
     from lptfoam.run.openfoam import find_openfoam
     from lptfoam.scene import parse_scene
 
-    spec = tomllib.loads(sweep.read_text())
-    base = tomllib.loads(COLUMN.read_text())
-    base["run"].update(end_time=spec["set"]["run.end_time"],
-                       write_interval=spec["set"]["run.write_interval"],
-                       parcel_budget=spec["set"]["run.parcel_budget"])  # fmt: skip
+    spec, base = base_scene(sweep)
     vfs = spec["axes"]["vf"]["values"]
     base["injection"][0]["volume_fraction"] = vfs[len(vfs) // 2]
     scene = parse_scene(base)

@@ -516,7 +516,7 @@ def _choose_time_step(scene: Scene, plan: Plan) -> None:
     tau_v = plan.q("relaxation_time")
     dt_courant = PARCEL_COURANT * dx / u_ref
     limits = {"parcel Courant": dt_courant, "write interval / 5": scene.run.write_every / 5}
-    explicit = {"pressureGradient", "virtualMass"} & set(_force_names(plan))
+    explicit = {"pressureGradient", "virtualMass"} & set(plan["forces"])
     if explicit and plan["solver"] == "MPPICFoam":  # dense: the carrier feels the cloud
         limits[f"{'/'.join(sorted(explicit))} dt <= {ADDED_MASS_DT_RATIO} tau_v"] = (
             ADDED_MASS_DT_RATIO * tau_v
@@ -556,11 +556,6 @@ def _choose_time_step(scene: Scene, plan: Plan) -> None:
                                       "velocity relaxation is under-resolved"))  # fmt: skip
     _decide(plan, "max_co", 0.3, None, "parcel Courant limit for OpenFOAM's parcel sub-stepping",
             source="OpenFOAM solution.maxCo")  # fmt: skip
-
-
-def _force_names(plan: Plan) -> list[str]:
-    """The particle forces of the plan, as OpenFOAM type names."""
-    return [f if isinstance(f, str) else getattr(f, "type", str(f)) for f in plan["forces"]]
 
 
 def _warn_limits(scene: Scene, plan: Plan) -> None:

@@ -17,6 +17,7 @@ from lptfoam.advisor.advise import advise
 from lptfoam.case.writer import write_case
 from lptfoam.run.runner import run_case
 from lptfoam.scene import parse_scene
+from lptfoam.verify.cases import _tall_column
 
 pytestmark = pytest.mark.openfoam
 
@@ -55,11 +56,8 @@ def test_tall_water_column_runs_past_the_tracking_hang(tmp_path, of_env):
     at t = 0.83 s (the runner reported a stall); capped, it runs on to 1 s. Its bed (3593 Pa
     of buoyant weight per floor area) over-packed to alpha 0.69 with the tutorial's pSolid of
     10 Pa; scaled with the bed (24 Pa) it stays within the packing margin."""
-    data = water_column(1.0)
-    data["domain"] = {**data["domain"], "size": [0.0184, 0.0184, 0.9], "cells": [1, 1, 120]}
-    inj = dict(data["injection"][0])
-    inj["region"] = {"min": [-0.0092, -0.0092, 0.0], "max": [0.0092, 0.0092, 0.8]}
-    data["injection"] = [inj]
+    data = _tall_column(water_column(1.0))  # 0.9 m, 120 cells, filled to 0.8 m
+    data["run"] = {**data["run"], "end_time": 1.0, "write_interval": 1.0}
     scene = parse_scene(data, "tall-water-column")
     plan = advise(scene)
     assert {"pressureGradient", "virtualMass"} <= set(plan["forces"])

@@ -149,16 +149,22 @@ def _finish_and_check(sweep: Path, out: Path, n: int) -> tuple[list[dict], str]:
     return rows, proc.stdout
 
 
-def test_sigkill_orchestrator_then_resume_counts_every_case_once(tmp_path, of_env):
-    sweep = write_sweep(tmp_path / "s.toml", SLOW, name="kill", tiny=False)
-    out = tmp_path / "out"
+def _sigkill_orchestrator_midway(sweep: Path, out: Path) -> list[dict]:
+    """Start a sweep, SIGKILL its orchestrator once a case is done and another running;
+    the store's rows at that moment."""
     orch = _start_orchestrator(sweep, out)
     try:
-        before = _wait_for(out, lambda rows: any(r["status"] == "ok" for r in rows)
-                           and any(r["status"] == "running" for r in rows))  # fmt: skip
+        return _wait_for(out, lambda rows: any(r["status"] == "ok" for r in rows)
+                         and any(r["status"] == "running" for r in rows))  # fmt: skip
     finally:
         orch.send_signal(signal.SIGKILL)
         orch.wait()
+
+
+def test_sigkill_orchestrator_then_resume_counts_every_case_once(tmp_path, of_env):
+    sweep = write_sweep(tmp_path / "s.toml", SLOW, name="kill", tiny=False)
+    out = tmp_path / "out"
+    before = _sigkill_orchestrator_midway(sweep, out)
     done_before = {r["case_id"] for r in before if r["status"] == "ok"}
     # the workers live on (own sessions) and finish their case; the rerun waits for them
     rows, text = _finish_and_check(sweep, out, 6)
@@ -174,13 +180,7 @@ def test_sigkill_everything_then_resume_reruns_the_interrupted(tmp_path, of_env)
     """As if the machine died: orchestrator, workers and solvers all SIGKILLed at once."""
     sweep = write_sweep(tmp_path / "s.toml", SLOW, name="crash", tiny=False)
     out = tmp_path / "out"
-    orch = _start_orchestrator(sweep, out)
-    try:
-        rows = _wait_for(out, lambda rows: any(r["status"] == "ok" for r in rows)
-                         and any(r["status"] == "running" for r in rows))  # fmt: skip
-    finally:
-        orch.send_signal(signal.SIGKILL)
-        orch.wait()
+    rows = _sigkill_orchestrator_midway(sweep, out)
     running = [r for r in rows if r["status"] == "running"]
     for r in running:  # the workers we started, by pid
         with contextlib.suppress(ProcessLookupError):
