@@ -14,10 +14,12 @@ need_apt=0
 command -v MPPICFoam >/dev/null 2>&1 || need_apt=1
 [ -d /usr/share/doc/openfoam-examples/examples ] || need_apt=1
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need_apt=1
+command -v cc >/dev/null 2>&1 || need_apt=1   # compiles lptfoam's ASCII parser (optional)
 if [ "$need_apt" = 1 ]; then
     $SUDO apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq \
-        openfoam openfoam-examples openmpi-bin python3 python3-venv python3-pip >/dev/null
+        openfoam openfoam-examples openmpi-bin python3 python3-venv python3-pip gcc libc6-dev \
+        >/dev/null
 fi
 
 python3 -c 'import sys; sys.exit(sys.version_info < (3, 11))' || {

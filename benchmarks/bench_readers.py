@@ -23,6 +23,9 @@ Baselines
 * foamlib ``FoamFile(path)[None]`` on the ASCII lagrangian ``U`` vectorField, timed in a pair
   with lptfoam.
 
+lptfoam rows use the compiled parser (``lptfoam/results/cparse.c``, built at install);
+``[pandas]`` / ``[numpy]`` rows force the fallbacks used where it is not built.
+
 ``ratio`` = baseline time / reader time (target >= 0.8; foamlib rows: foamlib time / lptfoam
 time, target >= 4).  ``peak/out`` = peak RSS increase / bytes returned (target <= 2).
 
@@ -192,14 +195,15 @@ def make_runner(reader: str, path: str, n: int, off: int):
     csv = dict(sep=" ", header=None, engine="c")
 
     def run():
-        one = reader.endswith("[1 thread]")
-        foamfile._use_numpy_backend(reader.endswith("[numpy]"))
+        one = "[1 thread]" in reader
+        forced = next((b for b in foamfile.BACKENDS if f"[{b}]" in reader), None)
+        foamfile.use_ascii_backend(forced)
         foamfile.ASCII_THREADS = 1 if one else None
         try:
             with pd.option_context("mode.max_threads", 1 if one else None):
                 return run1()
         finally:
-            foamfile._use_numpy_backend(False)
+            foamfile.use_ascii_backend(None)
             foamfile.ASCII_THREADS = None
 
     def run1():
@@ -386,6 +390,9 @@ def main() -> int:
                     ("pandas C (stripped) U [1 thread]", "U_stripped", None),
                     ("lptfoam U", "U_ascii", "pandas C (stripped) U"),
                     ("lptfoam U [1 thread]", "U_ascii", "pandas C (stripped) U [1 thread]"),
+                    ("lptfoam U [pandas]", "U_ascii", "pandas C (stripped) U"),
+                    ("lptfoam U [pandas] [1 thread]", "U_ascii",
+                     "pandas C (stripped) U [1 thread]"),
                 ] + ([] if big else [
                     ("read+strip+pandas U", "U_ascii", None),
                 ])),
@@ -397,6 +404,10 @@ def main() -> int:
                     ("pandas C (stripped) positions [1 thread]", "positions_stripped", None),
                     ("lptfoam positions", "positions_ascii", "pandas C (stripped) positions"),
                     ("lptfoam positions [1 thread]", "positions_ascii",
+                     "pandas C (stripped) positions [1 thread]"),
+                    ("lptfoam positions [pandas]", "positions_ascii",
+                     "pandas C (stripped) positions"),
+                    ("lptfoam positions [pandas] [1 thread]", "positions_ascii",
                      "pandas C (stripped) positions [1 thread]"),
                 ]),
             }  # fmt: skip

@@ -100,8 +100,23 @@ def check() -> None:
         where = of.which(tool)
         mark = "[green]ok[/green]" if where else "[red]missing[/red]"
         console.print(f"  {tool:34s} {mark} {where or ''}")
+    _print_ascii_backend(console)
     if not all(of.which(s) for s in SOLVERS):
         sys.exit(EXIT_FAILED)
+
+
+def _print_ascii_backend(console: Any) -> None:
+    from lptfoam.results import cparse
+    from lptfoam.results.foamfile import ascii_backend
+
+    name = ascii_backend()
+    if name == "c":
+        console.print(f"ASCII reader: compiled parser ({cparse.library_path().name})")
+    else:
+        console.print(
+            f"ASCII reader: {name} [yellow](compiled parser not built: reinstall lptfoam with "
+            "a C compiler, e.g. apt install gcc; ASCII files read ~2x slower)[/yellow]"
+        )
 
 
 @main.command()

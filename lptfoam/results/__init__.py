@@ -11,8 +11,9 @@
 * :func:`list_times`, :func:`latest_time`, :func:`list_processor_times`.
 
 ASCII, binary (``arch`` honoured) and gzip-compressed files; malformed, truncated or
-inconsistent files raise :class:`FoamReadError`.  pandas, when installed, speeds up ASCII
-parsing ~2.5x (imported lazily; optional).
+inconsistent files raise :class:`FoamReadError`.  ASCII lists go through the compiled parser
+(:mod:`cparse`, built at install; ~1.2-1.5x the pandas C parser on the same numbers), else
+pandas (imported lazily), else numpy.
 """
 
 from importlib import import_module

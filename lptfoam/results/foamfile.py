@@ -14,14 +14,18 @@ Binary lists are raw bytes (byte order / label / scalar size from ``arch``) betw
 ``coordinates``) are ``"\\n(" + payload + ")"`` each; they are read into one buffer and returned
 as strided views (no per-field copy).
 
-ASCII list bodies are cut into ~``ASCII_CHUNK`` pieces at line breaks and parsed with the pandas
-C tokenizer when pandas is importable (imported lazily; optional; see :mod:`pdtable`), else with
-``numpy.fromstring``; both round correctly.  For vectors the parentheses are handled inside the
-tokenizer (``(`` as line terminator, ``)`` as comment start); ``Cloud`` records have them mapped
-to spaces first.  Lists in plain files of at least ``THREADS_MIN_BYTES`` are parsed on a few
-threads (the tokenizer runs outside the GIL).
-Anything the fast path rejects (``nan``, tabs, several values per line) goes through the careful
-numpy path, which validates the parenthesis structure.
+ASCII list bodies are cut into ~``ASCII_CHUNK`` pieces at line breaks and parsed by the first of
+three backends (:func:`ascii_backend`) that accepts the piece; all round correctly:
+
+* the compiled parser (:mod:`cparse`, built at install), which accepts exactly OpenFOAM's layout;
+* the pandas C tokenizer (see :mod:`pdtable`; pandas imported lazily): for vectors ``(`` is the
+  line terminator and ``)`` a comment start; ``Cloud`` records have the parentheses mapped to
+  spaces first;
+* ``numpy.fromstring``, the careful path for everything else (``nan``, tabs, several values
+  per line), which validates the parenthesis structure.
+
+Lists in plain files of at least ``THREADS_MIN_BYTES`` are parsed on a few threads (the first
+two run outside the GIL).
 
 All inconsistencies (element count that does not match the data, truncated binary data, unknown
 classes, malformed numbers) raise :class:`FoamReadError`; nothing is silently padded or cut.
@@ -41,7 +45,7 @@ from typing import BinaryIO
 
 import numpy as np
 
-from . import pdtable
+from . import cparse, pdtable
 
 __all__ = [
     "FoamReadError",
@@ -188,11 +192,16 @@ def read_header(path: str | Path) -> FoamHeader:
 
 _pd = None
 _pd_checked = False
+#: the ASCII backend forced by :func:`use_ascii_backend` (None: the fastest available)
+_forced: str | None = None
+BACKENDS = ("c", "pandas", "numpy")
 
 
 def _pandas():
     """pandas module or None (imported lazily: pandas is optional)."""
     global _pd, _pd_checked
+    if _forced in ("c", "numpy"):
+        return None
     if not _pd_checked:
         _pd_checked = True
         try:
@@ -204,18 +213,33 @@ def _pandas():
     return _pd
 
 
+def _use_c() -> bool:
+    return _forced in (None, "c") and cparse.available()
+
+
 def ascii_backend() -> str:
-    """'pandas' when the fast ASCII path is available, else 'numpy'."""
+    """The parser of ASCII list bodies in use: 'c' (the compiled parser built at install),
+    'pandas' (its C tokenizer) or 'numpy'. Files that the first refuses (``nan``, tabs,
+    several values per line) go to the next ones."""
+    if _use_c():
+        return "c"
     return "pandas" if _pandas() is not None else "numpy"
+
+
+def use_ascii_backend(name: str | None) -> None:
+    """Force the ASCII backend ('c', 'pandas', 'numpy'; benchmarks and tests), or None to go
+    back to the fastest available. 'c' alone falls back to numpy, not to pandas."""
+    global _forced
+    if name is not None and name not in BACKENDS:
+        raise ValueError(f"ASCII backend must be one of {BACKENDS}, not {name!r}")
+    if name == "c" and not cparse.available():
+        raise RuntimeError(f"the compiled parser is not built ({cparse.library_path()})")
+    _forced = name
 
 
 def _use_numpy_backend(flag: bool) -> None:
     """Testing hook: force (True) or release (False) the numpy-only ASCII backend."""
-    global _pd, _pd_checked
-    if flag:
-        _pd, _pd_checked = None, True
-    else:
-        _pd, _pd_checked = None, False
+    use_ascii_backend("numpy" if flag else None)
 
 
 _ParseFailed = pdtable.ParseFailed
@@ -793,14 +817,14 @@ class FoamFileReader:
         pieces = self._ascii_pieces(last)
         parse = lambda pc: self._parse_flat_piece(pc, ncomp, pdt)  # noqa: E731
         for vals in _map_pieces(pieces, parse, self):
+            k = len(vals[0]) if isinstance(vals, list) else len(vals)
             if out is None:
-                parts.append(vals)
-            else:
-                k = len(vals)
-                if filled + k > n:
-                    raise self.error(f"{what}: more than the declared {n} elements")
-                out[filled : filled + k] = vals
-                filled += k
+                parts.append(np.column_stack(vals) if isinstance(vals, list) else vals)
+                continue
+            if filled + k > n:
+                raise self.error(f"{what}: more than the declared {n} elements")
+            _put(out, filled, vals)
+            filled += k
         if out is None:
             out = np.concatenate(parts) if parts else np.empty((0, ncomp), pdt)
         elif filled != n:
@@ -809,10 +833,17 @@ class FoamFileReader:
             out = _to_label(out, self)
         return out if ncomp > 1 else out.reshape(-1)
 
-    def _parse_flat_piece(self, piece: bytes, ncomp: int, pdt) -> np.ndarray:
-        """(rows, ncomp) values of one piece."""
+    def _parse_flat_piece(self, piece: bytes, ncomp: int, pdt) -> np.ndarray | list[np.ndarray]:
+        """The values of one piece: a ``(rows, ncomp)`` array or its ``ncomp`` columns."""
         if not piece or piece.isspace():
             return np.empty((0, ncomp), pdt)
+        if _use_c() and piece[:1] == b"\n":
+            is_label = pdt is np.int64
+            try:
+                f, i = cparse.lines(piece, ncomp > 1, 0 if is_label else ncomp, ncomp * is_label)
+                return i if is_label else f
+            except _ParseFailed:
+                pass  # unusual layout (nan/inf, tabs, several per line): pandas or numpy below
         if len(piece) >= PANDAS_MIN_BYTES and _pandas() is not None and piece[:1] in b"\n\r":
             try:
                 return pdtable.table(_pandas(), piece, ncomp, pdt)
@@ -846,23 +877,32 @@ class FoamFileReader:
         done = 0
         pieces = self._ascii_pieces(last)
         fn = lambda pc: self._parse_record_piece(pc, nscalar, nlabel)  # noqa: E731
-        for s, lab in _map_pieces(pieces, fn, self):
-            k = len(s)
+        for s_vals, l_vals in _map_pieces(pieces, fn, self):
+            k = len(s_vals[0]) if isinstance(s_vals, list) else len(s_vals)
             if done + k > n:
                 raise self.error(f"record list: more than the declared {n} records")
-            if k and labs.dtype.itemsize == 4 and (lab.min() < -(2**31) or lab.max() >= 2**31):
+            cols = l_vals if isinstance(l_vals, list) else [l_vals]
+            narrow = labs.dtype.itemsize == 4 and k
+            if narrow and any(c.min() < -(2**31) or c.max() >= 2**31 for c in cols):
                 labs = labs.astype(np.int64)
-            scal[done : done + k] = s
-            labs[done : done + k] = lab
+            _put(scal, done, s_vals)
+            _put(labs, done, l_vals)
             done += k
         if done != n:
             raise self.error(f"record list: declared {n} records, found {done}")
         return scal, labs
 
-    def _parse_record_piece(self, piece, nscalar, nlabel):
+    def _parse_record_piece(self, piece: bytes, nscalar: int, nlabel: int) -> tuple:
+        """Scalars and labels of one piece of records: ``(rows, nscalar)`` and
+        ``(rows, nlabel)`` arrays, or their columns."""
         ncols = nscalar + nlabel
         if not piece or piece.isspace():
             return np.empty((0, nscalar)), np.empty((0, nlabel), np.int64)
+        if _use_c() and piece[:1] == b"\n":
+            try:
+                return cparse.lines(piece, True, nscalar, nlabel)
+            except _ParseFailed:
+                pass
         if len(piece) >= PANDAS_MIN_BYTES and _pandas() is not None and piece[:1] in b"\n\r":
             try:
                 return pdtable.records(_pandas(), piece, nscalar, nlabel)
@@ -933,7 +973,7 @@ PANDAS_MIN_BYTES = 64 << 10
 def _n_threads() -> int:
     if ASCII_THREADS is not None:
         return max(1, int(ASCII_THREADS))
-    if _pandas() is None:
+    if not _use_c() and _pandas() is None:
         return 1  # numpy.fromstring holds the GIL
     try:
         ncpu = len(os.sched_getaffinity(0))
@@ -1000,6 +1040,15 @@ def _map_pieces(pieces: Iterator[bytes | _Range], fn, reader: FoamFileReader):
 
 
 _ONLY_COMMENTS = re.compile(rb"(?:\s+|//[^\n]*(?:\n|$)|/\*.*?\*/)*", re.S)
+
+
+def _put(out: np.ndarray, row: int, vals: np.ndarray | list[np.ndarray]) -> None:
+    """Rows ``row ..`` of ``out`` from a 2-D block or from its columns (one copy either way)."""
+    if isinstance(vals, list):
+        for c, col in enumerate(vals):
+            out[row : row + len(col), c] = col
+    else:
+        out[row : row + len(vals)] = vals
 
 
 def _native(dtype: np.dtype) -> np.dtype:

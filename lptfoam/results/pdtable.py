@@ -22,8 +22,6 @@ import numpy as np
 
 __all__ = ["ParseFailed", "records", "table"]
 
-_PAREN_TO_SPACE = bytes.maketrans(b"()", b"  ")
-
 
 class ParseFailed(Exception):
     """The fast path cannot read this piece (the careful path decides whether it is valid)."""
@@ -38,9 +36,21 @@ class _Local(threading.local):
 
     def __init__(self) -> None:
         self.engines = {}
+        self._text = bytearray()
+        self._mask = np.empty(0, bool)
+
+    def scratch(self, n: int) -> tuple[memoryview, np.ndarray, np.ndarray]:
+        """This thread's reusable buffers for ``n`` bytes of text: the text (as a memoryview
+        and as uint8) and a boolean mask (reuse saves the page faults of fresh buffers)."""
+        if len(self._text) < n:
+            size = max(n, 2 * len(self._text))
+            self._text = bytearray(size)
+            self._mask = np.empty(size, bool)
+        return memoryview(self._text)[:n], np.frombuffer(self._text, np.uint8, n), self._mask[:n]
 
 
 _local = _Local()
+_U8 = np.arange(256, dtype=np.uint8)  # uint8 scalars, so numpy never widens the arithmetic
 _reuse_ok: bool | None = None  # None: not probed yet
 
 
@@ -112,8 +122,8 @@ def _count(data: bytes, byte: bytes) -> int:
     return int(np.count_nonzero(np.frombuffer(data, np.uint8) == byte[0]))
 
 
-def table(pd, piece: bytes, ncomp: int, dtype) -> np.ndarray:
-    """``(rows, ncomp)`` values: one number per line (ncomp 1) or ``(a b c)`` per line.
+def table(pd, piece: bytes, ncomp: int, dtype) -> list[np.ndarray]:
+    """The ``ncomp`` columns of one number per line (ncomp 1) or ``(a b c)`` per line.
 
     Vectors: ``(`` ends a line and ``)`` starts a comment, so the text is parsed in place;
     the piece's leading ``\\n(`` is skipped.
@@ -138,24 +148,49 @@ def table(pd, piece: bytes, ncomp: int, dtype) -> np.ndarray:
     rows = len(cols[0])
     if rows != _count(piece, b"(" if ncomp > 1 else b"\n"):
         raise ParseFailed(f"{rows} rows parsed from {'(' if ncomp > 1 else 'lines'} counted")
-    out = np.empty((rows, ncomp), dtype)
+    # text behind a ')' is a comment to the tokenizer: one ')' and ncomp - 1 spaces per row
+    if ncomp > 1 and (_count(piece, b")") != rows or _count(piece, b" ") != rows * (ncomp - 1)):
+        raise ParseFailed("not one '(a b c)' group per line")
     for c in names:
-        if cols[c].dtype != out.dtype:
+        if cols[c].dtype != dtype:
             raise ParseFailed(f"column {c} parsed as {cols[c].dtype}")
-        out[:, c] = cols[c]
-    return out
+    return [cols[c] for c in names]
 
 
-def records(pd, piece: bytes, nscalar: int, nlabel: int) -> tuple[np.ndarray, np.ndarray]:
-    """Cloud records ``(s0 .. sk) l0 .. lm``, one per line.
+def _blank_parens(piece: bytes) -> tuple[memoryview, int, int]:
+    """A copy of ``piece`` with ``(`` and ``)`` mapped to spaces, in this thread's scratch
+    buffer (valid until its next call), with the number of parentheses and then of spaces.
 
-    The parentheses become spaces (a table lookup, no deletion), so a line reads
-    `` s0 .. sk  l0 .. lm``: fields 0 and nscalar + 1 are empty and skipped by ``usecols``.
-    With ``usecols`` pandas ignores surplus fields, so the layout is checked by counting
-    spaces: exactly nscalar + nlabel + 1 per record (OpenFOAM's layout); a line with an extra
-    field, two records on a line or doubled spaces raise.
+    Branch-free numpy arithmetic over reused buffers (``d = byte - 40`` is 0 or 1 exactly for
+    the parentheses; they lose ``d + 8``): about 0.6x the time of ``bytes.translate`` plus a
+    count, and outside the GIL, so the threads parsing other pieces are not held up.
     """
-    text = piece.translate(_PAREN_TO_SPACE)
+    buf, a, m = _local.scratch(len(piece))
+    src = np.frombuffer(piece, np.uint8)
+    np.subtract(src, _U8[40], out=a)  # a = d
+    np.less(a, _U8[2], out=m)
+    parens = int(np.count_nonzero(m))
+    np.add(a, _U8[8], out=a)
+    np.multiply(a, m, out=a)  # a = what each byte loses
+    np.subtract(src, a, out=a)
+    np.equal(a, _U8[32], out=m)
+    return buf, parens, int(np.count_nonzero(m))
+
+
+def records(
+    pd, piece: bytes, nscalar: int, nlabel: int
+) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """Columns of Cloud records ``(s0 .. sk) l0 .. lm``, one record per line: ``nscalar``
+    float64 columns and ``nlabel`` int64 columns.
+
+    The parentheses become spaces (no deletion), so a line reads `` s0 .. sk  l0 .. lm``:
+    fields 0 and nscalar + 1 are empty and skipped by ``usecols``. With ``usecols`` pandas
+    ignores surplus fields, so the layout is checked by counting: one ``(`` and one ``)`` per
+    record (two per
+    record) and exactly nscalar + nlabel + 1 spaces after the mapping (OpenFOAM's layout); a
+    line with an extra field, two records on a line or doubled spaces raise.
+    """
+    text, parens, spaces = _blank_parens(piece)
     scal_cols = list(range(1, nscalar + 1))
     lab_cols = list(range(nscalar + 2, nscalar + 2 + nlabel))
     opts = {
@@ -164,21 +199,14 @@ def records(pd, piece: bytes, nscalar: int, nlabel: int) -> tuple[np.ndarray, np
         "usecols": scal_cols + lab_cols,
         "dtype": {c: np.float64 for c in scal_cols} | {c: np.int64 for c in lab_cols},
     }
-    cols = _columns(pd, ("records", nscalar, nlabel), opts, text, 1 if text[:1] == b"\n" else 0, 0)
+    skip = 1 if piece[:1] == b"\n" else 0
+    cols = _columns(pd, ("records", nscalar, nlabel), opts, text, skip, 0)
     if sorted(cols) != scal_cols + lab_cols:
         raise ParseFailed("not OpenFOAM's record layout")
     rows = len(cols[scal_cols[0]])
-    spaces = _count(text, b" ")
-    if spaces != rows * (nscalar + nlabel + 1):
+    if parens != 2 * rows or spaces != rows * (nscalar + nlabel + 1):
         raise ParseFailed("not OpenFOAM's record layout")
-    scal = np.empty((rows, nscalar), np.float64)
-    lab = np.empty((rows, nlabel), np.int64)
-    for i, c in enumerate(scal_cols):
-        if cols[c].dtype != np.float64:
+    for c, want in opts["dtype"].items():
+        if cols[c].dtype != want:
             raise ParseFailed(f"record column {c} parsed as {cols[c].dtype}")
-        scal[:, i] = cols[c]
-    for i, c in enumerate(lab_cols):
-        if cols[c].dtype != np.int64:
-            raise ParseFailed(f"record label {c} parsed as {cols[c].dtype}")
-        lab[:, i] = cols[c]
-    return scal, lab
+    return [cols[c] for c in scal_cols], [cols[c] for c in lab_cols]

@@ -20,7 +20,7 @@ def fresh_engines():
 def test_reused_parser_is_probed_and_used():
     assert pdtable._reuse(pd) is True  # pandas 3.1 (the test dependency) has load_buffer
     got = pdtable.table(pd, b"\n(1 2 3)\n(4 5 6)", 3, np.float64)
-    assert got.tolist() == [[1, 2, 3], [4, 5, 6]]
+    assert np.column_stack(got).tolist() == [[1, 2, 3], [4, 5, 6]]
     assert ("vector", 3, "<f8") in pdtable._local.engines
 
 
@@ -38,7 +38,8 @@ def test_failed_piece_leaves_nothing_behind(bad, ncomp, dtype):
     good = b"\n10\n20" if ncomp == 1 else b"\n(10 20 30)\n(40 50 60)"
     got = pdtable.table(pd, good, ncomp, dtype)
     want = [[10], [20]] if ncomp == 1 else [[10, 20, 30], [40, 50, 60]]
-    assert got.tolist() == want  # exactly the good rows: no leftovers of the failed parse
+    # exactly the good rows: no leftovers of the failed parse
+    assert np.column_stack(got).tolist() == want
     assert len(pdtable._local.engines) == 1  # and the fast path is still in use
 
 
@@ -46,7 +47,33 @@ def test_records_after_a_failed_piece():
     with pytest.raises(pdtable.ParseFailed):
         pdtable.records(pd, b"\n(1 2 3) 4.5\n(5 6 7) 8", 3, 1)  # non-integer label
     scal, lab = pdtable.records(pd, b"\n(1 2 3) 4\n(5 6 7) 8", 3, 1)
-    assert scal.tolist() == [[1, 2, 3], [5, 6, 7]] and lab.tolist() == [[4], [8]]
+    assert np.column_stack(scal).tolist() == [[1, 2, 3], [5, 6, 7]]
+    assert np.column_stack(lab).tolist() == [[4], [8]]
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [
+        b"\n(1 2 3 4\n(5 6 7) 8",  # a ')' missing
+        b"\n(1 2 3)) 4\n(5 6 7) 8",  # a ')' too many
+        b"\n1 2 3) 4\n(5 6 7) 8",  # a '(' missing
+        b"\n(1 2 3) 4 9\n(5 6 7) 8",  # a surplus field (ignored by usecols)
+        b"\n(1 2 3) 4 (5 6 7) 8",  # two records on a line
+        b"\n(1 2 3)  4\n(5 6 7) 8",  # a doubled space
+    ],
+)
+def test_records_refuse_what_is_not_openfoams_layout(bad):
+    with pytest.raises(pdtable.ParseFailed):
+        pdtable.records(pd, bad, 3, 1)
+
+
+def test_records_scratch_buffer_reused_across_sizes():
+    # the per-thread text buffer is reused: a short piece after a long one reads only itself
+    long = b"".join(b"\n(%d 2 3) %d" % (i, i) for i in range(5000))
+    scal, lab = pdtable.records(pd, long, 3, 1)
+    assert len(lab[0]) == 5000 and lab[0][-1] == 4999
+    scal, lab = pdtable.records(pd, b"\n(9 8 7) 6", 3, 1)
+    assert np.column_stack(scal).tolist() == [[9, 8, 7]] and lab[0].tolist() == [6]
 
 
 def test_row_count_guard():
@@ -54,3 +81,12 @@ def test_row_count_guard():
     # (the careful path reads it)
     with pytest.raises(pdtable.ParseFailed):
         pdtable.table(pd, b"\n1\n\n2", 1, np.float64)
+
+
+@pytest.mark.parametrize(
+    "bad", [b"\n(1 2 3) 7\n(4 5 6)", b"\n(1 2 3\n(4 5 6)", b"\n(1 2 3)\n(4 5 6) )"]
+)
+def test_vectors_refuse_text_behind_or_a_missing_parenthesis(bad):
+    # ')' starts a comment to the tokenizer: without the count, "(1 2 3) 7" read as (1 2 3)
+    with pytest.raises(pdtable.ParseFailed):
+        pdtable.table(pd, bad, 3, np.float64)

@@ -184,9 +184,9 @@ floats = st.floats(allow_nan=False, allow_infinity=False, width=64)
     ),
     prec=st.sampled_from([6, 8, 12, 17]),
     binary=st.booleans(),
-    use_numpy=st.booleans(),
+    backend=st.sampled_from(["c", "pandas", "numpy"]),
 )
-def test_property_roundtrip(tmp_path_factory, arr, prec, binary, use_numpy):
+def test_property_roundtrip(tmp_path_factory, arr, prec, binary, backend):
     kind = "scalar" if arr.shape[1] == 1 else "vector"
     v = arr[:, 0] if kind == "scalar" else arr
     path = tmp_path_factory.mktemp("rt") / "f"
@@ -196,11 +196,11 @@ def test_property_roundtrip(tmp_path_factory, arr, prec, binary, use_numpy):
     else:  # what OpenFOAM's text holds: the values printed with `prec` digits
         want = np.vectorize(lambda x: float(f"{x:.{prec}g}"), otypes=[float])(v)
         want = want.reshape(v.shape)
-    ff._use_numpy_backend(use_numpy)
+    ff.use_ascii_backend(backend)
     min_bytes, ff.PANDAS_MIN_BYTES = ff.PANDAS_MIN_BYTES, 0
     try:
         got = read_cloud_field(path)
     finally:
-        ff._use_numpy_backend(False)
+        ff.use_ascii_backend(None)
         ff.PANDAS_MIN_BYTES = min_bytes
     np.testing.assert_array_equal(got, want)

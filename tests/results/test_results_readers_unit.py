@@ -11,6 +11,7 @@ import results_foamwrite as fw
 from lptfoam.results import (
     FoamReadError,
     RaggedField,
+    cparse,
     pdtable,
     read_barycentric,
     read_cloud,
@@ -22,23 +23,26 @@ from lptfoam.results import (
 from lptfoam.results import foamfile as ff
 
 
-@pytest.fixture(params=["pandas", "pandas-threads", "pandas-read_csv", "numpy"])
+@pytest.fixture(params=["c", "c-threads", "pandas", "pandas-threads", "pandas-read_csv", "numpy"])
 def backend(request, monkeypatch):
-    """Run a test with the pandas fast path (reused C parsers), with it on threads and tiny
-    pieces (so that even small lists are cut into many pieces parsed in parallel), through
-    the public pandas.read_csv only, and with the numpy fallback."""
-    if request.param == "numpy":
-        ff._use_numpy_backend(True)
-    else:
+    """Run a test with each ASCII backend: the compiled parser, the pandas fast path (reused
+    C parsers), through the public pandas.read_csv only, and the numpy fallback; "-threads":
+    on threads and tiny pieces (so that even small lists are cut into many pieces parsed in
+    parallel)."""
+    name = request.param.split("-")[0]
+    if name == "c" and not cparse.available():
+        pytest.fail(f"the compiled parser is not built: {cparse.library_path()}")
+    ff.use_ascii_backend(name)
+    if name == "pandas":
         monkeypatch.setattr(ff, "PANDAS_MIN_BYTES", 0)  # small test files too
         monkeypatch.setattr(pdtable, "_reuse_ok", False if request.param.endswith("csv") else None)
         pdtable._local.engines.clear()  # no parser state carried between tests
-    if request.param == "pandas-threads":
+    if request.param.endswith("threads"):
         monkeypatch.setattr(ff, "ASCII_CHUNK", 2048)
         monkeypatch.setattr(ff, "THREADS_MIN_BYTES", 0)
         monkeypatch.setattr(ff, "ASCII_THREADS", 2)
     yield request.param
-    ff._use_numpy_backend(False)
+    ff.use_ascii_backend(None)
 
 
 RNG = np.random.default_rng(42)
@@ -150,6 +154,8 @@ def test_ascii_scalar_malformed(tmp_path, backend, body):
         b"\n2\n(\n(1 2 3)\n(4 5 6 7)\n)\n",
         b"\n3\n(\n(1 2 3)\n4 5 6)\n(7 8 9)\n)\n",  # lost '('
         b"\n12\n(\n" + b"(1 2 3)\n" * 11 + b")\n",
+        b"\n2\n(\n(1 2 3) 7\n(4 5 6)\n)\n",  # text behind a vector (a comment to pandas)
+        b"\n2\n(\n(1 2 3\n(4 5 6)\n)\n",  # lost ')'
     ],
 )
 def test_ascii_vector_malformed(tmp_path, backend, body):

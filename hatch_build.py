@@ -1,0 +1,51 @@
+"""Build hook: compile lptfoam/results/cparse.c into the shared library loaded by cparse.py.
+
+Plain C99 through ctypes, so only a C compiler is needed (no Python headers). Without a
+compiler, or if compiling fails, lptfoam is installed without it and reads ASCII files with
+pandas instead (slower, same values); ``lptfoam check`` says which parser is in use.
+Set ``LPTFOAM_REQUIRE_CPARSE=1`` to make a failed compile fail the install (CI does).
+"""
+
+from __future__ import annotations
+
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from hatchling.builders.hooks.plugin.interface import BuildHookInterface
+
+SOURCE = "lptfoam/results/cparse.c"
+TARGET = "lptfoam/results/_cparse.so"
+
+
+class CustomBuildHook(BuildHookInterface):
+    def initialize(self, version: str, build_data: dict) -> None:
+        if self.target_name != "wheel":
+            return
+        root = Path(self.root)
+        src, out = root / SOURCE, root / TARGET
+        cc = os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
+        required = os.environ.get("LPTFOAM_REQUIRE_CPARSE") == "1"
+        if cc is None:
+            self._skip("no C compiler found (install gcc)", required)
+            return
+        tmp = out.with_name(f"{out.name}.{os.getpid()}.tmp")
+        cmd = [*shlex.split(cc), "-O2", "-std=c99", "-shared", "-fPIC", str(src), "-o", str(tmp)]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            tmp.unlink(missing_ok=True)
+            self._skip(f"{' '.join(cmd)} failed:\n{r.stderr.strip()}", required)
+            return
+        os.replace(tmp, out)  # atomic: a running lptfoam never loads a half-written library
+        build_data["artifacts"].append(TARGET)
+        build_data["pure_python"] = False
+        build_data["infer_tag"] = True
+
+    def _skip(self, why: str, required: bool) -> None:
+        msg = f"lptfoam: compiled ASCII parser not built: {why}; pandas will be used instead"
+        if required:
+            raise RuntimeError(msg)
+        print(msg, file=sys.stderr)
