@@ -114,8 +114,8 @@ def _print_ascii_backend(console: Any) -> None:
         console.print(f"ASCII reader: compiled parser ({cparse.library_path().name})")
     else:
         console.print(
-            f"ASCII reader: {name} [yellow](compiled parser not built: reinstall lptfoam with "
-            "a C compiler, e.g. apt install gcc; ASCII files read ~2x slower)[/yellow]"
+            f"ASCII reader: {name} [yellow](compiled parser {cparse.why_unavailable()}; "
+            "ASCII files read ~2x slower)[/yellow]"
         )
 
 

@@ -180,6 +180,21 @@ def _fate_rows(m: dict[str, Any]) -> list[tuple[str, str, str, str]]:
     return rows
 
 
+def _fate_note(m: dict[str, Any]) -> str:
+    """A caveat when v1912's "system" escape count disagrees with the parcels really gone."""
+    fates = m.get("fates") or {}
+    removed = fates.get("_parcels_removed")
+    n_system = fates.get("system", {}).get("escape", [0, 0.0])[0]
+    if removed is None or not n_system or n_system == removed:
+        return ""
+    return (
+        f"OpenFOAM reports {n_system:.0f} 'system' escapes, but parcels added - parcels in the "
+        f"cloud = {removed:.0f}. v1912 shows such escapes in dense MPPIC beds for parcels that "
+        "are still in the cloud, so they are not a loss here (the mass balance in Key numbers "
+        "is computed from the cloud files themselves)."
+    )
+
+
 def _pictures(results: Any, m: dict[str, Any], times: list[float] | None,
               use_pyvista: bool) -> list[dict[str, str]]:  # fmt: skip
     from lptfoam.report.cloud3d import render_cloud
@@ -270,6 +285,7 @@ def write_report(
         profile_time=_fmt(m.get("profile", {}).get("time", "")),
         plan=_plan_rows(m.get("plan")),
         fates=_fate_rows(m),
+        fate_note=_fate_note(m),
         pictures=pictures,
         scene_toml=_scene_toml(m.get("scene")),
     )

@@ -170,6 +170,8 @@ def log_fates(series_path: Path) -> dict[str, Any]:
     out: dict[str, Any] = {p: {k: list(v) for k, v in d.items()} for p, d in last.fates.items()}
     if last.mass_injected_total is not None:
         out["_injected_mass"] = last.mass_injected_total
+    if last.parcels_injected_total is not None and last.n_parcels is not None:
+        out["_parcels_removed"] = last.parcels_injected_total - last.n_parcels
     return out
 
 

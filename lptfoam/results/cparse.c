@@ -19,6 +19,7 @@
  * strtod_l in the "C" locale (correctly rounded in glibc).
  */
 #define _GNU_SOURCE
+#include <float.h>
 #include <locale.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -27,6 +28,18 @@
 #if defined(__APPLE__)
 #include <xlocale.h>
 #endif
+
+/* The fast path needs binary64 arithmetic without extended intermediates (x87 would round
+ * twice); elsewhere every number takes the strtod_l path. */
+#if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
+#define FAST_PATH 1
+#else
+#define FAST_PATH 0
+#endif
+
+/* Changed with every change of lpt_parse_lines' signature or semantics; cparse.py refuses a
+ * library built from another version of this file. */
+#define LPT_ABI 2
 
 static const double P10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
@@ -55,7 +68,8 @@ static int parse_double(const char **pp, const char *end, double *out) {
     int neg = 0;
     if (p < end && (*p == '-' || *p == '+')) neg = *p++ == '-';
     uint64_t m = 0;
-    int sig = 0, e10 = 0, digits = 0, exact = 1;
+    int sig = 0, exact = 1;
+    long long e10 = 0, digits = 0; /* a line may be longer than INT_MAX bytes */
     for (; p < end && is_digit(*p); p++, digits++) {
         if (sig < 19) {
             m = m * 10 + (uint64_t)(*p - '0');
@@ -79,17 +93,19 @@ static int parse_double(const char **pp, const char *end, double *out) {
     if (digits == 0) return -1;
     if (p < end && (*p == 'e' || *p == 'E')) {
         p++;
-        int eneg = 0, ex = 0, ed = 0;
+        int eneg = 0;
+        long long ex = 0, ed = 0;
         if (p < end && (*p == '-' || *p == '+')) eneg = *p++ == '-';
         for (; p < end && is_digit(*p); p++, ed++)
             if (ex < 100000) ex = ex * 10 + (*p - '0');
         if (ed == 0) return -1;
+        if (ex >= 100000) exact = 0; /* saturated: never let it cancel a long fraction */
         e10 += eneg ? -ex : ex;
     }
     double v;
     if (m == 0) {
         v = 0.0;
-    } else if (exact && m <= (UINT64_C(1) << 53) && e10 >= -22 && e10 <= 22) {
+    } else if (FAST_PATH && exact && m <= (UINT64_C(1) << 53) && e10 >= -22 && e10 <= 22) {
         v = e10 < 0 ? (double)m / P10[-e10] : (double)m * P10[e10];
     } else {
         if (slow_double(s, p, &v)) return -1;
@@ -108,12 +124,24 @@ static int parse_int(const char **pp, const char *end, int64_t *out) {
     int neg = 0, d = 0;
     if (p < end && (*p == '-' || *p == '+')) neg = *p++ == '-';
     int64_t v = 0;
-    for (; p < end && is_digit(*p); p++, d++) v = v * 10 + (*p - '0');
+    for (; p < end && is_digit(*p); p++, d++)
+        if (d < 18) v = v * 10 + (*p - '0'); /* 18 digits always fit: no overflow */
     if (d == 0 || d > 18) return -1;
     *pp = p;
     *out = neg ? -v : v;
     return 0;
 }
+
+/* The SHA-256 (first 16 hex digits) of this file, set by hatch_build.py: a library built from
+ * an older cparse.c (an editable install after a pull) is detected and not used. */
+#ifndef LPT_SOURCE_SHA
+#define LPT_SOURCE_SHA "unknown"
+#endif
+
+/* The version of this file's interface (LPT_ABI). */
+int lpt_abi(void) { return LPT_ABI; }
+
+const char *lpt_source_sha(void) { return LPT_SOURCE_SHA; }
 
 /* Creates the "C" locale of the slow path; 0 on success. Call once before parsing. */
 int lpt_init(void) {

@@ -233,7 +233,7 @@ def use_ascii_backend(name: str | None) -> None:
     if name is not None and name not in BACKENDS:
         raise ValueError(f"ASCII backend must be one of {BACKENDS}, not {name!r}")
     if name == "c" and not cparse.available():
-        raise RuntimeError(f"the compiled parser is not built ({cparse.library_path()})")
+        raise RuntimeError(f"the compiled parser is unavailable: {cparse.why_unavailable()}")
     _forced = name
 
 
@@ -260,8 +260,22 @@ def _np_numbers(text: bytes | bytearray | memoryview, dtype: np.dtype) -> np.nda
         ai = a.astype(np.int64)
         if not np.array_equal(ai, a):
             raise _ParseFailed("non-integer value in a label list")
+        if a.size and np.abs(a).max() >= _EXACT_FLOAT_INT:
+            return _exact_ints(t.split())
         return ai
     return a
+
+
+#: float64 holds every integer below 2^53 exactly; larger labels are re-read as integers
+_EXACT_FLOAT_INT = 2.0**53
+
+
+def _exact_ints(tokens: list[bytes]) -> np.ndarray:
+    """Integer tokens read exactly (labels of 2^53 and more, label=64 files)."""
+    try:
+        return np.array([int(t) for t in tokens], np.int64)
+    except (ValueError, OverflowError) as e:
+        raise _ParseFailed(f"label: {e}") from None
 
 
 _PAREN_TO_SPACE = bytes.maketrans(b"()", b"  ")
@@ -922,6 +936,13 @@ class FoamFileReader:
         labi = lab.astype(np.int64)
         if not np.array_equal(labi, lab):
             raise self.error("non-integer label in record list")
+        if lab.size and np.abs(lab).max() >= _EXACT_FLOAT_INT:
+            tokens = bytes(piece).translate(_PAREN_TO_SPACE).split()
+            label_tokens = [t for k, t in enumerate(tokens) if k % ncols >= nscalar]
+            try:
+                labi = _exact_ints(label_tokens).reshape(-1, nlabel)
+            except _ParseFailed as e:
+                raise self.error(f"record list: {e}") from None
         return vals[:, :nscalar], labi
 
     # -- generic list ------------------------------------------------------------------------

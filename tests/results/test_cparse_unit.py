@@ -10,10 +10,12 @@ import threading
 
 import numpy as np
 import pytest
+import results_foamwrite as fw
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from lptfoam.results import cparse
+from lptfoam.results import cparse, read_barycentric, read_cloud_field, read_positions
+from lptfoam.results import foamfile as ff
 from lptfoam.results.pdtable import ParseFailed
 
 if not cparse.available():  # the install builds it (gcc is a CI dependency): not a skip
@@ -35,7 +37,7 @@ def test_vectors_bit_exact_in_every_format(fmt):
     rows = [[fmt % v for v in r] for r in vals.tolist()]
     f, i = cparse.lines(_vector_text(rows), True, 3, 0)
     want = [[float(x) for x in r] for r in rows]
-    assert f.shape == (3000, 3) and i.shape[0] == 0
+    assert f.shape == (3000, 3) and i.shape == (3000, 0)
     np.testing.assert_array_equal(_bits(f), _bits(want))
 
 
@@ -109,11 +111,32 @@ def test_refuses_what_is_not_openfoams_layout(text, paren, nf, ni):
         cparse.lines(text, paren, nf, ni)
 
 
-def test_threads_give_the_same_values():
+@pytest.mark.parametrize(
+    "text",
+    [
+        "0." + "0" * 99999 + "1e100000000",  # a saturated exponent must not cancel the fraction
+        "-0." + "0" * 99999 + "1e100000000",
+        "1e100000000000",
+        "1" * 70,  # longer than the slow path's buffer
+        "0." + "0" * 70 + "1",
+        "1." + "0" * 80 + "1e-5",
+    ],
+)
+def test_long_tokens_are_exact_or_refused(text):
+    try:
+        f, _ = cparse.lines(f"\n{text}".encode(), False, 1, 0)
+    except ParseFailed:
+        return  # the general parsers take it
+    assert _bits(f[0, 0]) == _bits(float(text))
+
+
+def test_threads_agree_with_float_on_both_paths():
+    # %.8g values take the fast path; 25 digits and tiny exponents take strtod_l
     rng = np.random.default_rng(3)
-    rows = [[f"{v:.8g}" for v in r] for r in rng.standard_normal((20000, 3)).tolist()]
+    vals = rng.standard_normal((20000, 3)) * 10.0 ** rng.integers(-40, 3, (20000, 3))
+    rows = [[f"{v:.8g}" if k % 2 else f"{v:.25g}" for k, v in enumerate(r)] for r in vals.tolist()]
     text = _vector_text(rows)
-    want, _ = cparse.lines(text, True, 3, 0)
+    want = _bits([[float(x) for x in r] for r in rows])
     got: list[np.ndarray] = [None] * 8  # type: ignore[list-item]
 
     def work(k: int) -> None:
@@ -125,4 +148,58 @@ def test_threads_give_the_same_values():
     for t in threads:
         t.join()
     for g in got:
-        np.testing.assert_array_equal(_bits(g), _bits(want))
+        np.testing.assert_array_equal(_bits(g), want)
+
+
+@pytest.fixture
+def c_only(monkeypatch):
+    """The readers with the compiled parser and no fallback: a piece it refused would fail."""
+
+    def no_fallback(*a, **k):
+        raise AssertionError("a well-formed piece left the compiled parser")
+
+    ff.use_ascii_backend("c")
+    monkeypatch.setattr(ff, "_np_numbers", no_fallback)
+    monkeypatch.setattr(ff, "ASCII_CHUNK", 4096)  # many pieces, on threads
+    monkeypatch.setattr(ff, "THREADS_MIN_BYTES", 0)
+    monkeypatch.setattr(ff, "ASCII_THREADS", 2)
+    yield
+    ff.use_ascii_backend(None)
+
+
+def test_readers_use_the_compiled_parser(tmp_path, c_only):
+    rng = np.random.default_rng(11)
+    n = 3000
+    u, d = rng.standard_normal((n, 3)), rng.random(n) * 1e-3
+    cell = rng.integers(0, 2**31 - 1, n)
+    xyz, bary = rng.random((n, 3)), rng.dirichlet(np.ones(4), n)
+    fw.cloud_field(tmp_path / "U", u, "vector", False, compact=False)
+    fw.cloud_field(tmp_path / "d", d, "scalar", False, compact=False)
+    fw.cloud_field(tmp_path / "origId", cell, "label", False, compact=False)
+    fw.positions(tmp_path / "positions", xyz, cell, False)
+    fw.coordinates(tmp_path / "coordinates", bary, cell, cell // 2, cell % 7, False)
+    # the files hold %.17g text: the values come back bit for bit
+    np.testing.assert_array_equal(_bits(read_cloud_field(tmp_path / "U")), _bits(u))
+    np.testing.assert_array_equal(_bits(read_cloud_field(tmp_path / "d")), _bits(d))
+    assert read_cloud_field(tmp_path / "origId").tolist() == cell.tolist()
+    got_xyz, got_cell = read_positions(tmp_path / "positions")
+    np.testing.assert_array_equal(_bits(got_xyz), _bits(xyz))
+    assert got_cell.tolist() == cell.tolist()
+    got = read_barycentric(tmp_path / "coordinates")
+    np.testing.assert_array_equal(_bits(got[0]), _bits(bary))
+    for g, want in zip(got[1:], (cell, cell // 2, cell % 7), strict=True):
+        assert g.tolist() == want.tolist()
+
+
+def test_a_library_from_another_source_is_not_used(tmp_path, monkeypatch):
+    # an editable install whose cparse.c changed since the build (a pull): the readers must
+    # not call a library built from other code
+    other = tmp_path / "cparse.c"
+    other.write_bytes(cparse._SRC.read_bytes() + b"\n/* changed */\n")
+    monkeypatch.setattr(cparse, "_SRC", other)
+    monkeypatch.setattr(cparse, "_loaded", False)
+    monkeypatch.setattr(cparse, "_lib", None)
+    monkeypatch.setattr(cparse, "_why", "")
+    assert not cparse.available()
+    assert "another cparse.c" in cparse.why_unavailable()
+    assert ff.ascii_backend() != "c"

@@ -509,3 +509,18 @@ def test_positions_ascii_label_beyond_int32(tmp_path, backend):
     assert cell.dtype == np.int64 and cell.tolist() == [4, 3_000_000_000]
     p.write_bytes(hdr + b"2\n(\n(1 2 3) 4\n(5 6 7) 8\n)\n" + fw.END)
     assert read_positions(p)[1].dtype == np.int32
+
+
+def test_labels_beyond_2_53_are_exact(tmp_path, backend):
+    # label=64 data in ASCII: float64 (the numpy path's first parse) would round these
+    big = [2**53 + 1, 999999999999999999, -(2**60) - 3] * 5
+    p = tmp_path / "origId"
+    hdr = fw.header("labelField", "origId", False, arch="LSB;label=64;scalar=64")
+    p.write_bytes(hdr + b"\n15\n(\n" + b"\n".join(b"%d" % v for v in big) + b"\n)\n" + fw.END)
+    assert read_cloud_field(p).tolist() == big
+    # and as the labels of Cloud records
+    lines = b"".join(b"(0.5 0.25 0.125) %d\n" % v for v in big)
+    hdr = fw.header("Cloud<basicKinematicMPPICParcel>", "positions", False)
+    q = tmp_path / "positions"
+    q.write_bytes(hdr + b"15\n(\n" + lines + b")\n" + fw.END)
+    assert read_positions(q)[1].tolist() == big
