@@ -397,6 +397,11 @@ def parse_sweep(
             sets.append((t, value))
 
     axes = _axes(c, data.get("axes", {}))
+    folder = Path(base_dir)
+    sets = [(t, _mesh_value(t, v, folder)) for t, v in sets]
+    for a in axes.values():
+        if a.values is not None:
+            a.values = [_mesh_value(a.target, v, folder) for v in a.values]
     derived = _derived(c, data.get("derived", {}), axes)
     blocks = _blocks(c, data.get("design", []), axes)
     metrics = _metrics(c, data.get("metrics", {}), [*axes, *derived])
@@ -453,6 +458,25 @@ def _expr_ok(text: str) -> bool:
         return False
 
 
+def _absolute_mesh(scene: dict[str, Any], folder: Path) -> dict[str, Any]:
+    """The scene with a relative ``domain.mesh`` made absolute from ``folder`` (the folder of
+    the file that names it), so that every case finds it wherever the sweep runs from."""
+    domain = scene.get("domain")
+    mesh = domain.get("mesh") if isinstance(domain, dict) else None
+    if isinstance(mesh, str) and mesh and not Path(mesh).is_absolute():
+        scene = {**scene, "domain": {**domain, "mesh": str((folder / mesh).resolve())}}
+    return scene
+
+
+def _mesh_value(target: Target | None, value: Any, folder: Path) -> Any:
+    """An axis or ``set`` value for ``domain.mesh``, made absolute from the sweep's folder."""
+    if target is None or target.kind != "scene" or target.text.strip() != "domain.mesh":
+        return value
+    if isinstance(value, str) and value and not Path(value).is_absolute():
+        return str((folder / value).resolve())
+    return value
+
+
 def _base_scene(c: _Checker, raw: Any, base_dir: Path, source: str) -> tuple[dict[str, Any], str]:
     if raw is None:
         c.add(
@@ -460,7 +484,7 @@ def _base_scene(c: _Checker, raw: Any, base_dir: Path, source: str) -> tuple[dic
         )
         return {}, ""
     if isinstance(raw, dict):
-        return raw, f"{source} [scene]"
+        return _absolute_mesh(raw, base_dir), f"{source} [scene]"
     if not isinstance(raw, str):
         c.add("scene", "must be a path string or a table")
         return {}, ""
@@ -468,7 +492,8 @@ def _base_scene(c: _Checker, raw: Any, base_dir: Path, source: str) -> tuple[dic
     if not p.is_absolute():
         p = base_dir / p
     try:
-        return tomllib.loads(p.read_text(encoding="utf-8")), os.path.normpath(p)
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+        return _absolute_mesh(data, p.parent), os.path.normpath(p)
     except OSError as exc:
         c.add("scene", f"cannot read {p}: {exc.strerror}")
     except tomllib.TOMLDecodeError as exc:

@@ -293,3 +293,34 @@ def test_paths():
     assert get_path(data, parse_path("domain.patches[-1].velocity[0]")) == 2
     set_path(data, parse_path("model.drag"), "WenYuDrag")  # missing tables are created
     assert data["model"] == {"drag": "WenYuDrag"}
+
+
+def test_relative_mesh_paths_resolve_from_the_file_that_names_them(tmp_path, monkeypatch):
+    # the base scene's mesh is relative to the scene file, an axis's mesh to the sweep file;
+    # neither depends on where lptfoam runs from
+    import shutil
+
+    scene_dir, sweep_dir = tmp_path / "scenes", tmp_path / "sweeps"
+    (scene_dir / "meshes").mkdir(parents=True)
+    (sweep_dir / "alt").mkdir(parents=True)
+    shutil.copy(CASES / "meshes" / "step-duct.msh", scene_dir / "meshes" / "step-duct.msh")
+    shutil.copy(CASES / "meshes" / "step-duct.msh", sweep_dir / "alt" / "duct-copy.msh")
+    shutil.copy(CASES / "imported-mesh.toml", scene_dir / "imported-mesh.toml")
+    body = """
+        [axes.mesh]
+        field = "domain.mesh"
+        values = ["alt/duct-copy.msh"]
+        [axes.d]
+        field = "particles.diameter"
+        values = [1e-4]
+    """
+    path = write_sweep(sweep_dir / "s.toml", body, scene="../scenes/imported-mesh.toml")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    sw = load_sweep(path)
+    assert sw.base["domain"]["mesh"] == str((scene_dir / "meshes" / "step-duct.msh").resolve())
+    (case,) = build_cases(sw)
+    check_cases(sw, [case])  # every case's scene validates: both meshes are found
+    _, scene, _ = write_variant(sw.base, case, tmp_path / "case")
+    assert scene.domain.mesh == str((sweep_dir / "alt" / "duct-copy.msh").resolve())
