@@ -306,7 +306,12 @@ def test_ctrl_c_then_resume_matches_uninterrupted(tmp_path, of_env):
     assert r_ref.ok
     case = scene_case(tmp_path / "cut", end=0.06, write=0.03)
     cmd = [sys.executable, "-m", "lptfoam.cli", "run", str(case), "--no-report"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    # Ctrl-C as in a terminal: a test run started in the background of a non-interactive shell
+    # inherits SIGINT ignored, and Python then keeps ignoring it (as lptfoam should there)
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )  # fmt: skip
     log = case / "log.MPPICFoam"
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
