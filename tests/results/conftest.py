@@ -9,7 +9,7 @@ Runs (all short; two at a time, the MPI run alone):
   (both on the same binary mesh);
 * ``column_parallel``: the binary column decomposed in 2 (simple), ``mpirun -np 2 -parallel``;
   only ``processor*/`` time directories.  ``column_parallel_recon``: a copy after
-  ``reconstructPar``;
+  ``reconstructPar``; ``column_parallel_ascii`` (``_recon``): the same in ASCII;
 * ``mesh_ascii`` / ``mesh_binary``: a skewed, graded, curved-edge blockMesh (6x5x4) plus
   ``postProcess -func writeCellCentres/writeCellVolumes`` (binary, exact).
 """
@@ -146,9 +146,9 @@ def _mesh(tut: Path, dst: Path, env: dict, fmt: str) -> Run:
     return Run(dst)
 
 
-def _parallel(tut: Path, dst: Path, env: dict) -> tuple[Run, Run]:
+def _parallel(tut: Path, dst: Path, env: dict, fmt: str = "binary") -> tuple[Run, Run]:
     shutil.copytree(tut / "MPPICFoam" / "column", dst)
-    _control(dst, endTime="0.01", writeInterval="0.005", writeFormat="binary")
+    _control(dst, endTime="0.01", writeInterval="0.005", writeFormat=fmt)
     (dst / "system" / "decomposeParDict").write_text(
         "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n"
         "numberOfSubdomains 2;\nmethod simple;\ncoeffs { n (1 1 2); }\n"
@@ -182,7 +182,6 @@ def foam_runs(of_env, tutorials, tmp_path_factory) -> dict[str, Run]:
         futures = {k: ex.submit(f) for k, f in jobs.items()}
         for k, fut in futures.items():
             runs[k] = fut.result()
-    runs["column_parallel"], runs["column_parallel_recon"] = _parallel(
-        tutorials, root / "column_parallel", env
-    )
+    for fmt, name in (("binary", "column_parallel"), ("ascii", "column_parallel_ascii")):
+        runs[name], runs[f"{name}_recon"] = _parallel(tutorials, root / name, env, fmt)
     return runs

@@ -245,9 +245,11 @@ def test_gzip_copy_identical(foam_runs, tmp_path):
 # ----------------------------------------------------------------------------- parallel
 
 
-def test_decomposed(foam_runs):
-    par, recon = foam_runs["column_parallel"], foam_runs["column_parallel_recon"]
-    serial = foam_runs["column_binary"]
+@pytest.mark.parametrize("fmt", ["binary", "ascii"])
+def test_decomposed(foam_runs, fmt):
+    name = "column_parallel" + ("_ascii" if fmt == "ascii" else "")
+    par, recon = foam_runs[name], foam_runs[f"{name}_recon"]
+    serial = foam_runs[f"column_{fmt}"]
     assert [t for _, t in list_times(par.case)] == ["0"]
     assert [t for _, t in list_processor_times(par.case)] == ["0", "0.005", "0.01"]
     assert latest_time(par.case) == (0.01, "0.01")
@@ -266,7 +268,9 @@ def test_decomposed(foam_runs):
     i, j = key(cloud), key(ref)
     for k in cloud:
         if k == "positions":  # reconstructPar recomputes positions from barycentric coords
-            np.testing.assert_allclose(cloud[k][i], ref[k][j], rtol=0, atol=1e-12)
+            # (ASCII: and prints them again with the tutorial's writePrecision 8)
+            atol = 1e-12 if fmt == "binary" else 1e-7 * np.abs(cloud[k]).max()
+            np.testing.assert_allclose(cloud[k][i], ref[k][j], rtol=0, atol=atol)
         elif k == "cell":  # cell numbers are per-processor
             continue
         else:
