@@ -812,7 +812,8 @@ def _check_injections(scene: Scene) -> None:
             if inj.region is not None:
                 raise ValueError(
                     f"{where}.region: on an imported mesh the zone is the mesh's own cell zone "
-                    f"(a gmsh physical volume); remove region (mesh zones: "
+                    f"(a gmsh physical volume, or the polyMesh's cellZones); remove region "
+                    f"(mesh zones: "
                     f"{', '.join(zones_of_mesh) or 'none'})"
                 )
             if inj.zone not in zones_of_mesh:

@@ -71,8 +71,9 @@ SECTIONS: list[tuple[str, type[BaseModel], str]] = [
      "(constantVelocity), from the injection pressure, or from the discharge coefficient."),
     ("[[injection]], kind = \"cell_zone\"", S.CellZoneInjection,
      "Parcels placed at t = 0 in the cells of a zone (cellZoneInjection); on a box domain the "
-     "zone is the cells inside `region`; on an imported gmsh mesh it is a physical volume "
-     "group (leave out `region`)."),
+     "zone is the cells inside `region`; on an imported mesh it is one of the mesh's own "
+     "zones, a gmsh physical volume group or a zone of the polyMesh's `cellZones` (leave out "
+     "`region`)."),
     ("[run]", S.RunControl, "Time controls and output."),
     ("[model]", S.ModelOverrides,
      "Optional. Every key overrides one decision of the advisor (`lptfoam advise` shows them "

@@ -233,7 +233,8 @@ class MeshInfo:
     patch_areas: dict[str, np.ndarray]
     tets: np.ndarray  #: (T, 4, 3) tetrahedra covering the mesh (inside test)
     gmsh: GmshMesh | None = None  #: the mesh to write as mesh.msh (gmsh format only)
-    #: cell zone name -> volume [m3] (gmsh physical volumes; gmshToFoam makes them cellZones)
+    #: cell zone name -> volume [m3] (gmsh physical volumes, which gmshToFoam makes cellZones;
+    #: a polyMesh's cellZones file)
     zones: dict[str, float] = field(default_factory=dict)
     _fractions: dict[str, float] = field(default_factory=dict, repr=False)
 
@@ -473,11 +474,12 @@ def polymesh_dir(path: Path) -> Path | None:
 
 
 def _measure_polymesh(pm: Path) -> MeshInfo:
-    from lptfoam.results.mesh import read_mesh
+    from lptfoam.results.mesh import read_cell_zones, read_mesh
 
     try:
         mesh = read_mesh(pm)
         entries = read_boundary(pm / "boundary")
+        cell_zones = read_cell_zones(pm / "cellZones")
     except (OSError, ValueError) as exc:
         raise MeshImportError(f"{pm}: cannot read the polyMesh: {exc}") from None
     except Exception as exc:  # FoamReadError and friends
@@ -509,9 +511,14 @@ def _measure_polymesh(pm: Path) -> MeshInfo:
         f = face_of[sel]
         c = cells[f]
         tets.append(np.stack([cc[c], fc[f], pts[labels[sel]], pts[nxt[sel]]], axis=1))
+    zones = {}
+    for name, cells in cell_zones.items():
+        if cells.size and (cells.min() < 0 or cells.max() >= mesh.n_cells):
+            raise MeshImportError(f"{pm}/cellZones: zone {name!r} names a cell outside the mesh")
+        zones[name] = float(mesh.cell_volumes[cells].sum())
     return MeshInfo(
         "polyMesh", pm, mesh.n_cells, float(mesh.cell_volumes.sum()), float(edge_len.min()),
-        pts.min(axis=0), pts.max(axis=0), patch_areas, np.concatenate(tets),
+        pts.min(axis=0), pts.max(axis=0), patch_areas, np.concatenate(tets), zones=zones,
     )  # fmt: skip
 
 

@@ -23,7 +23,13 @@ import numpy as np
 
 from .foamfile import FoamFileReader, FoamReadError, _np_numbers, _ParseFailed, _to_label
 
-__all__ = ["Mesh", "read_mesh", "face_centres_and_areas", "cell_centres_and_volumes"]
+__all__ = [
+    "Mesh",
+    "read_mesh",
+    "read_cell_zones",
+    "face_centres_and_areas",
+    "cell_centres_and_volumes",
+]
 
 VSMALL = 1.0e-300
 ROOTVSMALL = 1.0e-150
@@ -335,3 +341,56 @@ def read_mesh(case_dir: str | Path, region: str | None = None) -> Mesh:
             pm / "owner", f"header note says nCells:{m.group(1)}, addressing gives {n_cells}"
         )
     return Mesh(points, offs, labels, owner, neighbour, n_cells, pm)
+
+
+def read_cell_zones(path: str | Path) -> dict[str, np.ndarray]:
+    """``polyMesh/cellZones`` (ASCII or binary, plain or gzip): zone name -> cell labels.
+
+    The file is a list of ``name { type cellZone; cellLabels List<label> N (...); }``; other
+    entries of a zone are skipped. A missing file means no zones: ``{}``.
+    """
+    from .foamfile import resolve_path
+
+    try:
+        p = resolve_path(path)
+    except FileNotFoundError:
+        return {}
+    zones: dict[str, np.ndarray] = {}
+    with FoamFileReader(p) as r:
+        n, kind = r.read_list_prefix()
+        if kind == "empty":
+            return {}
+        if kind != "(":
+            raise r.error("cellZones: expected a list of zones")
+        while True:
+            r.skip_ws()
+            if r.peek() == ord(")"):
+                r.expect(b")")
+                break
+            name = r.read_word().decode("ascii", "replace")
+            if not name:
+                raise r.error("cellZones: expected a zone name")
+            r.expect(b"{")
+            labels = None
+            while True:
+                r.skip_ws()
+                if r.peek() == ord("}"):
+                    r.expect(b"}")
+                    break
+                key = r.read_word()
+                if key == b"cellLabels":
+                    if r.read_word() != b"List<label>":
+                        raise r.error(f"cellZones: zone {name!r}: cellLabels is not List<label>")
+                    labels = r.read_flat_list(1, r.label_dtype, what=f"cellLabels of {name}")
+                    r.expect(b";")
+                elif not key:
+                    raise r.error(f"cellZones: zone {name!r}: unexpected {chr(r.peek())!r}")
+                else:
+                    r._skip_entry_value()
+            if labels is None:
+                raise r.error(f"cellZones: zone {name!r} has no cellLabels")
+            zones[name] = labels
+        r.expect_end("cellZones")
+    if n is not None and len(zones) != n:
+        raise FoamReadError(p, f"cellZones: {n} zones declared, {len(zones)} found")
+    return zones

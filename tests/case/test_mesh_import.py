@@ -235,9 +235,13 @@ def test_polymesh_directory_is_copied_and_runs(data, tmp_path, of_env):
                    check=True)  # fmt: skip
     d = short(data)
     d["domain"]["mesh"] = str(src)
+    # gmshToFoam wrote the physical volume "fluid" (the whole duct) as a cellZone: inject there
+    d["injection"][0] = {"kind": "cell_zone", "zone": "fluid", "volume_fraction": 0.002}
     scene = parse_scene(d, "x")
     assert scene.domain.mesh_info.format == "polyMesh" and scene.domain.n_cells == 560
     assert scene.domain.volume == pytest.approx(7e-5)
+    assert scene.domain.mesh_info.zones == {"fluid": pytest.approx(7e-5)}
+    assert scene.injection_particle_volume(0) == pytest.approx(0.002 * 7e-5)
     case = write_case(scene, advise(scene), tmp_path / "pm")
     boundary = (case.path / "constant" / "polyMesh" / "boundary").read_text()
     assert "physicalType" not in boundary

@@ -204,3 +204,25 @@ def test_property_roundtrip(tmp_path_factory, arr, prec, binary, backend):
         ff.use_ascii_backend(None)
         ff.PANDAS_MIN_BYTES = min_bytes
     np.testing.assert_array_equal(got, want)
+
+
+def test_cell_zones_ascii_and_malformed(tmp_path):
+    from lptfoam.results import FoamReadError
+    from lptfoam.results.mesh import read_cell_zones
+
+    hdr = fw.header("regIOobject", "cellZones", False)
+    p = tmp_path / "cellZones"
+    ok = b"2\n(\nbed\n{\n    type cellZone;\ncellLabels List<label> 3(4 5 6);\n}\n" \
+         b"top { type cellZone; cellLabels List<label> 0(); }\n)\n"  # fmt: skip
+    p.write_bytes(hdr + ok + fw.END)
+    got = read_cell_zones(p)
+    assert list(got) == ["bed", "top"] and got["bed"].tolist() == [4, 5, 6] and not len(got["top"])
+    for bad in (
+        b"3\n(\nbed { type cellZone; cellLabels List<label> 1(4); }\n)\n",  # count
+        b"1\n(\nbed { type cellZone; }\n)\n",  # no cellLabels
+        b"1\n(\nbed { type cellZone; cellLabels List<scalar> 1(4); }\n)\n",
+        b"1\n(\nbed { type cellZone; cellLabels List<label> 2(4); }\n)\n",  # short list
+    ):
+        p.write_bytes(hdr + bad + fw.END)
+        with pytest.raises(FoamReadError):
+            read_cell_zones(p)

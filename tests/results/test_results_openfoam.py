@@ -319,3 +319,39 @@ def test_mesh_of_the_runs(foam_runs):
     p0 = read_mesh(foam_runs["column_parallel"].case / "processor0")
     p1 = read_mesh(foam_runs["column_parallel"].case / "processor1")
     assert p0.n_cells + p1.n_cells == 40
+
+
+# ---------------------------------------------------------------------------- cell zones
+
+_BLOCKS = """FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
+vertices ( (0 0 0) (1 0 0) (1 1 0) (0 1 0) (0 0 0.4) (1 0 0.4) (1 1 0.4) (0 1 0.4)
+           (0 0 1) (1 0 1) (1 1 1) (0 1 1) );
+blocks ( hex (0 1 2 3 4 5 6 7) lower (3 2 2) simpleGrading (1 1 1)
+         hex (4 5 6 7 8 9 10 11) upper (3 2 3) simpleGrading (1 1 1) );
+boundary ( walls {{ type wall; faces ( (0 3 2 1) (8 9 10 11) (0 1 5 4) (4 5 9 8) (1 2 6 5)
+  (5 6 10 9) (2 3 7 6) (6 7 11 10) (3 0 4 7) (7 4 8 11) ); }} );
+"""
+
+
+@pytest.mark.parametrize("fmt", ["ascii", "binary"])
+def test_cell_zones_of_blockmesh(tmp_path, of_env, tutorials, fmt):
+    # blockMesh names each block's cells as a cellZone; the zones are checked against the
+    # cell centres (lower block: z < 0.4) computed from the mesh itself
+    import subprocess
+
+    from lptfoam.results.mesh import read_cell_zones
+
+    case = tmp_path / "zones"
+    shutil.copytree(tutorials / "MPPICFoam" / "column" / "system", case / "system")
+    cd = case / "system" / "controlDict"
+    cd.write_text(cd.read_text().replace("writeFormat     ascii;", f"writeFormat     {fmt};"))
+    (case / "system" / "blockMeshDict").write_text(_BLOCKS.format())
+    subprocess.run(["blockMesh"], cwd=case, env=of_env, check=True, capture_output=True)
+    zones_file = case / "constant" / "polyMesh" / "cellZones"
+    assert (b"format      binary;" in zones_file.read_bytes()) == (fmt == "binary")
+    zones = read_cell_zones(zones_file)
+    z = read_mesh(case).cell_centres[:, 2]
+    assert sorted(zones) == ["lower", "upper"]
+    assert sorted(zones["lower"].tolist()) == np.flatnonzero(z < 0.4).tolist()
+    assert sorted(zones["upper"].tolist()) == np.flatnonzero(z > 0.4).tolist()
+    assert read_cell_zones(case / "constant" / "polyMesh" / "noSuchFile") == {}
