@@ -106,6 +106,8 @@ def check() -> None:
 
 
 def _print_ascii_backend(console: Any) -> None:
+    from rich.markup import escape
+
     from lptfoam.results import cparse
     from lptfoam.results.foamfile import ascii_backend
 
@@ -114,7 +116,7 @@ def _print_ascii_backend(console: Any) -> None:
         console.print(f"ASCII reader: compiled parser ({cparse.library_path().name})")
     else:
         console.print(
-            f"ASCII reader: {name} [yellow](compiled parser {cparse.why_unavailable()}; "
+            f"ASCII reader: {name} [yellow](compiled parser {escape(cparse.why_unavailable())}; "
             "ASCII files read ~2x slower)[/yellow]"
         )
 

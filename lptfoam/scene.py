@@ -817,9 +817,10 @@ def _check_injections(scene: Scene) -> None:
                     f"{', '.join(zones_of_mesh) or 'none'})"
                 )
             if inj.zone not in zones_of_mesh:
+                problem = dom.mesh_info.zones_problem
                 raise ValueError(
                     f"{where}.zone: the mesh has no cell zone {inj.zone!r} (mesh zones: "
-                    f"{', '.join(zones_of_mesh) or 'none'})"
+                    f"{', '.join(zones_of_mesh) or 'none'}{'; ' + problem if problem else ''})"
                 )
         elif isinstance(inj, CellZoneInjection):
             if inj.region is None:

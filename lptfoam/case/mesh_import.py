@@ -19,6 +19,7 @@ import shutil
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -236,6 +237,7 @@ class MeshInfo:
     #: cell zone name -> volume [m3] (gmsh physical volumes, which gmshToFoam makes cellZones;
     #: a polyMesh's cellZones file)
     zones: dict[str, float] = field(default_factory=dict)
+    zones_problem: str = ""  #: why the polyMesh's cellZones could not be read ("" if read)
     _fractions: dict[str, float] = field(default_factory=dict, repr=False)
 
     @property
@@ -474,12 +476,11 @@ def polymesh_dir(path: Path) -> Path | None:
 
 
 def _measure_polymesh(pm: Path) -> MeshInfo:
-    from lptfoam.results.mesh import read_cell_zones, read_mesh
+    from lptfoam.results.mesh import read_mesh
 
     try:
         mesh = read_mesh(pm)
         entries = read_boundary(pm / "boundary")
-        cell_zones = read_cell_zones(pm / "cellZones")
     except (OSError, ValueError) as exc:
         raise MeshImportError(f"{pm}: cannot read the polyMesh: {exc}") from None
     except Exception as exc:  # FoamReadError and friends
@@ -511,15 +512,32 @@ def _measure_polymesh(pm: Path) -> MeshInfo:
         f = face_of[sel]
         c = cells[f]
         tets.append(np.stack([cc[c], fc[f], pts[labels[sel]], pts[nxt[sel]]], axis=1))
-    zones = {}
-    for name, cells in cell_zones.items():
-        if cells.size and (cells.min() < 0 or cells.max() >= mesh.n_cells):
-            raise MeshImportError(f"{pm}/cellZones: zone {name!r} names a cell outside the mesh")
-        zones[name] = float(mesh.cell_volumes[cells].sum())
+    zones, zones_problem = _zone_volumes(pm, mesh)
     return MeshInfo(
         "polyMesh", pm, mesh.n_cells, float(mesh.cell_volumes.sum()), float(edge_len.min()),
         pts.min(axis=0), pts.max(axis=0), patch_areas, np.concatenate(tets), zones=zones,
+        zones_problem=zones_problem,
     )  # fmt: skip
+
+
+def _zone_volumes(pm: Path, mesh: Any) -> tuple[dict[str, float], str]:
+    """Volume of each cellZone, and why they could not be read ("" if they could).
+
+    A cellZones file lptfoam cannot read does not stop the import: only a cell_zone
+    injection needs it, and that one reports the problem.
+    """
+    from lptfoam.results.mesh import read_cell_zones
+
+    try:
+        cell_zones = read_cell_zones(pm / "cellZones")
+    except Exception as exc:  # FoamReadError, a foreign layout
+        return {}, f"{pm}/cellZones unreadable: {exc}"
+    zones = {}
+    for name, cells in cell_zones.items():
+        if cells.size and (cells.min() < 0 or cells.max() >= mesh.n_cells):
+            return {}, f"{pm}/cellZones: zone {name!r} names a cell outside the mesh"
+        zones[name] = float(mesh.cell_volumes[np.unique(cells)].sum())
+    return zones, ""
 
 
 # ------------------------------------------------------------------------------ entry points

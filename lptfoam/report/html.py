@@ -181,17 +181,22 @@ def _fate_rows(m: dict[str, Any]) -> list[tuple[str, str, str, str]]:
 
 
 def _fate_note(m: dict[str, Any]) -> str:
-    """A caveat when v1912's "system" escape count disagrees with the parcels really gone."""
+    """A caveat when v1912's "system" escape count exceeds the parcels really gone.
+
+    v1912's "system" count covers non-wall patches only, so it may be below the parcels gone
+    (walls set to escape); only a count above them is known not to be losses.
+    """
     fates = m.get("fates") or {}
     removed = fates.get("_parcels_removed")
     n_system = fates.get("system", {}).get("escape", [0, 0.0])[0]
-    if removed is None or not n_system or n_system == removed:
+    if removed is None or n_system <= removed:
         return ""
+    extra = n_system - removed
     return (
         f"OpenFOAM reports {n_system:.0f} 'system' escapes, but parcels added - parcels in the "
-        f"cloud = {removed:.0f}. v1912 shows such escapes in dense MPPIC beds for parcels that "
-        "are still in the cloud, so they are not a loss here (the mass balance in Key numbers "
-        "is computed from the cloud files themselves)."
+        f"cloud = {removed:.0f}, so at least {extra:.0f} of them are still in the cloud. v1912 "
+        "shows such escapes in dense MPPIC beds; the mass balance in Key numbers is computed "
+        "from the cloud files themselves."
     )
 
 

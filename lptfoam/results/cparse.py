@@ -46,8 +46,8 @@ def source_sha() -> str:
 
 
 def _open() -> tuple[ctypes.CDLL | None, str]:
-    if os.environ.get("LPTFOAM_NO_CPARSE") == "1":
-        return None, "disabled by LPTFOAM_NO_CPARSE=1"
+    if os.environ.get("LPTFOAM_NO_CPARSE", "") not in ("", "0"):
+        return None, "disabled by LPTFOAM_NO_CPARSE"
     if not _LIB.is_file():
         return None, f"not built ({_LIB} missing: reinstall lptfoam with a C compiler)"
     try:

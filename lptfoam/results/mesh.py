@@ -346,8 +346,9 @@ def read_mesh(case_dir: str | Path, region: str | None = None) -> Mesh:
 def read_cell_zones(path: str | Path) -> dict[str, np.ndarray]:
     """``polyMesh/cellZones`` (ASCII or binary, plain or gzip): zone name -> cell labels.
 
-    The file is a list of ``name { type cellZone; cellLabels List<label> N (...); }``; other
-    entries of a zone are skipped. A missing file means no zones: ``{}``.
+    The file is a list of ``name { type cellZone; cellLabels List<label> N (...); }``
+    (OpenFOAM leaves out ``List<label>`` for an empty zone: ``cellLabels 0();``, binary
+    ``cellLabels 0;``); other entries of a zone are skipped. A missing file means no zones.
     """
     from .foamfile import resolve_path
 
@@ -367,30 +368,58 @@ def read_cell_zones(path: str | Path) -> dict[str, np.ndarray]:
             if r.peek() == ord(")"):
                 r.expect(b")")
                 break
-            name = r.read_word().decode("ascii", "replace")
-            if not name:
-                raise r.error("cellZones: expected a zone name")
+            name = _zone_name(r)
+            if name in zones:
+                raise r.error(f"cellZones: zone {name!r} twice")
             r.expect(b"{")
-            labels = None
-            while True:
-                r.skip_ws()
-                if r.peek() == ord("}"):
-                    r.expect(b"}")
-                    break
-                key = r.read_word()
-                if key == b"cellLabels":
-                    if r.read_word() != b"List<label>":
-                        raise r.error(f"cellZones: zone {name!r}: cellLabels is not List<label>")
-                    labels = r.read_flat_list(1, r.label_dtype, what=f"cellLabels of {name}")
-                    r.expect(b";")
-                elif not key:
-                    raise r.error(f"cellZones: zone {name!r}: unexpected {chr(r.peek())!r}")
-                else:
-                    r._skip_entry_value()
-            if labels is None:
-                raise r.error(f"cellZones: zone {name!r} has no cellLabels")
-            zones[name] = labels
+            zones[name] = _zone_labels(r, name)
         r.expect_end("cellZones")
     if n is not None and len(zones) != n:
         raise FoamReadError(p, f"cellZones: {n} zones declared, {len(zones)} found")
     return zones
+
+
+def _zone_name(r: FoamFileReader) -> str:
+    """A zone name: an OpenFOAM word, which may hold balanced parentheses (``bed(1)``)."""
+    word = bytearray()
+    depth = 0
+    while True:
+        c = r.peek()
+        if c < 0 or (depth == 0 and (c in b" \t\n\r\f\v{")):
+            break
+        depth += (c == ord("(")) - (c == ord(")"))
+        if depth < 0:
+            break
+        word.append(c)
+        r._pos += 1
+    if not word:
+        raise r.error("cellZones: expected a zone name")
+    return word.decode("utf-8", "replace")
+
+
+def _zone_labels(r: FoamFileReader, name: str) -> np.ndarray:
+    """The entries of one zone up to its ``}``: its ``cellLabels`` (others skipped)."""
+    labels = None
+    while True:
+        r.skip_ws()
+        c = r.peek()
+        if c == ord("}"):
+            r.expect(b"}")
+            break
+        if c == ord(";"):  # behind a skipped uniform list "N{v};"
+            r.expect(b";")
+            continue
+        key = r.read_word()
+        if key == b"cellLabels":
+            r.skip_ws()
+            if r.peek() == ord("L") and r.read_word() != b"List<label>":
+                raise r.error(f"cellZones: zone {name!r}: cellLabels is not a List<label>")
+            labels = r.read_flat_list(1, r.label_dtype, what=f"cellLabels of {name}")
+            r.expect(b";")
+        elif not key:
+            raise r.error(f"cellZones: zone {name!r}: unexpected {chr(c)!r}")
+        else:
+            r._skip_entry_value()
+    if labels is None:
+        raise r.error(f"cellZones: zone {name!r} has no cellLabels")
+    return labels

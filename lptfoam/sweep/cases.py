@@ -218,8 +218,16 @@ def _origin_of(loc: str, origins: dict[str, Any]) -> tuple[str, Any] | None:
     return None
 
 
-def build_scene(base: dict[str, Any], case: CaseSpec, source: str = "") -> tuple[Any, Any]:
-    """Scene and plan of ``case``; raises :class:`SweepError` naming the axis and the field."""
+def build_scene(
+    base: dict[str, Any], case: CaseSpec, source: str = "", mesh_dirs: tuple[str, str] = ("", "")
+) -> tuple[Any, Any]:
+    """Scene and plan of ``case``; raises :class:`SweepError` naming the axis and the field.
+
+    ``mesh_dirs`` = (the base scene's folder, the sweep file's folder): a relative
+    ``domain.mesh`` starts from the folder of the file that gave its value (empty: the
+    current directory). The stored values stay as written, so case ids and the sweep's
+    digest do not depend on where the project lives.
+    """
     from lptfoam.advisor.advise import advise
     from lptfoam.scene import SceneError, parse_scene
 
@@ -228,8 +236,10 @@ def build_scene(base: dict[str, Any], case: CaseSpec, source: str = "") -> tuple
         data, origins = variant_data(base, case)
     except _Attributed as a:
         raise SweepError(where, [(a.origin, f"{a.msg} [{case.describe()}]")]) from None
+    scene_dir, sweep_dir = mesh_dirs
+    folder = sweep_dir if "domain.mesh" in origins else scene_dir
     try:
-        scene = parse_scene(data, f"{where} {case.describe()}")
+        scene = parse_scene(data, f"{where} {case.describe()}", base_dir=folder or None)
     except SceneError as err:
         problems = []
         for loc, msg in err.problems:
@@ -250,15 +260,15 @@ def build_scene(base: dict[str, Any], case: CaseSpec, source: str = "") -> tuple
     return scene, plan
 
 
-def _check_chunk(args: tuple[dict[str, Any], str, list[dict[str, Any]], int]) -> Any:
+def _check_chunk(args: tuple[dict[str, Any], str, list[dict[str, Any]], int, tuple]) -> Any:
     """Problems of some cases, and the index of the first that builds (a pool task)."""
-    base, source, chunk, limit = args
+    base, source, chunk, limit, mesh_dirs = args
     problems: list[tuple[str, str]] = []
     first = None
     for d in chunk:
         case = CaseSpec.from_dict(d)
         try:
-            build_scene(base, case, source)
+            build_scene(base, case, source, mesh_dirs)
         except SweepError as err:
             problems.extend(err.problems)
             if len(problems) >= limit:
@@ -280,7 +290,7 @@ def check_cases(sweep: Sweep, cases: list[CaseSpec], limit: int = 200, workers: 
     workers = max(1, min(workers, len(cases) // 100))  # a pool pays off from ~100 cases on
     if workers == 1:
         problems, first = _check_chunk((sweep.base, sweep.source, [c.to_dict() for c in cases],
-                                        limit))  # fmt: skip
+                                        limit, sweep.mesh_dirs))  # fmt: skip
     else:
         import concurrent.futures as cf
         import multiprocessing as mp
@@ -288,7 +298,7 @@ def check_cases(sweep: Sweep, cases: list[CaseSpec], limit: int = 200, workers: 
         chunks = [[c.to_dict() for c in cases[k::workers]] for k in range(workers)]
         ctx = mp.get_context("spawn")
         with cf.ProcessPoolExecutor(workers, mp_context=ctx) as pool:
-            jobs = [(sweep.base, sweep.source, ch, limit) for ch in chunks]
+            jobs = [(sweep.base, sweep.source, ch, limit, sweep.mesh_dirs) for ch in chunks]
             for part, f in pool.map(_check_chunk, jobs):
                 problems += part
                 if f is not None and (first is None or f < first):
@@ -297,7 +307,7 @@ def check_cases(sweep: Sweep, cases: list[CaseSpec], limit: int = 200, workers: 
         problems.append(("design", "the design has no cases"))
     if first is not None and not problems:
         case = next(c for c in cases if c.index == first)
-        scene, plan = build_scene(sweep.base, case, sweep.source)
+        scene, plan = build_scene(sweep.base, case, sweep.source, sweep.mesh_dirs)
         problems += _check_foam_keys(sweep, case, scene, plan)
     if problems:
         raise SweepError(sweep.source, _dedupe(problems))
@@ -373,14 +383,19 @@ def is_fresh(case_dir: Path, case: CaseSpec) -> bool:
 
 
 def write_variant(
-    base: dict[str, Any], case: CaseSpec, dest: str | Path, sweep_name: str = ""
+    base: dict[str, Any],
+    case: CaseSpec,
+    dest: str | Path,
+    sweep_name: str = "",
+    mesh_dirs: tuple[str, str] = ("", ""),
 ) -> tuple[Path, Any, Any]:
-    """Write ``case`` into ``dest`` (replacing it) atomically; returns (path, scene, plan)."""
+    """Write ``case`` into ``dest`` (replacing it) atomically; returns (path, scene, plan).
+    ``mesh_dirs``: see :func:`build_scene`."""
     from lptfoam.case.writer import write_case
 
     dest = Path(dest).resolve()
     try:
-        scene, plan = build_scene(base, case)
+        scene, plan = build_scene(base, case, mesh_dirs=mesh_dirs)
     except SweepError as err:
         raise GenerationError("; ".join(f"{w}: {m}" for w, m in err.problems)) from None
     dest.parent.mkdir(parents=True, exist_ok=True)

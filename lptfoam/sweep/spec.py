@@ -228,6 +228,14 @@ class Sweep:
     execution: Execution
     slurm: SlurmOptions
     description: str = ""
+    #: where a relative ``domain.mesh`` starts: the base scene's folder (its value from the
+    #: base scene) or the sweep file's folder (a value set by the sweep); see mesh_dirs()
+    scene_dir: str = ""
+    sweep_dir: str = ""
+
+    @property
+    def mesh_dirs(self) -> tuple[str, str]:
+        return self.scene_dir, self.sweep_dir
 
     @property
     def param_names(self) -> list[str]:
@@ -258,6 +266,8 @@ class Sweep:
             "description": self.description,
             "source": self.source,
             "base_source": self.base_source,
+            "scene_dir": self.scene_dir,
+            "sweep_dir": self.sweep_dir,
             "axes": {
                 a.name: {"field": str(a.target) if a.target else None, "label": a.label}
                 for a in self.axes.values()
@@ -377,7 +387,7 @@ def parse_sweep(
         c.add("description", "must be a string")
         description = ""
 
-    base, base_source = _base_scene(c, data.get("scene"), Path(base_dir), source)
+    base, base_source, scene_dir = _base_scene(c, data.get("scene"), Path(base_dir), source)
 
     sets: list[tuple[Target, Any]] = []
     raw_set = data.get("set", {})
@@ -397,11 +407,6 @@ def parse_sweep(
             sets.append((t, value))
 
     axes = _axes(c, data.get("axes", {}))
-    folder = Path(base_dir)
-    sets = [(t, _mesh_value(t, v, folder)) for t, v in sets]
-    for a in axes.values():
-        if a.values is not None:
-            a.values = [_mesh_value(a.target, v, folder) for v in a.values]
     derived = _derived(c, data.get("derived", {}), axes)
     blocks = _blocks(c, data.get("design", []), axes)
     metrics = _metrics(c, data.get("metrics", {}), [*axes, *derived])
@@ -438,6 +443,8 @@ def parse_sweep(
         text=text if text is not None else json.dumps(data, sort_keys=True, default=str),
         base=base,
         base_source=base_source,
+        scene_dir=scene_dir,
+        sweep_dir=str(Path(base_dir).resolve()),
         sets=sets,
         axes=axes,
         derived=derived,
@@ -458,47 +465,33 @@ def _expr_ok(text: str) -> bool:
         return False
 
 
-def _absolute_mesh(scene: dict[str, Any], folder: Path) -> dict[str, Any]:
-    """The scene with a relative ``domain.mesh`` made absolute from ``folder`` (the folder of
-    the file that names it), so that every case finds it wherever the sweep runs from."""
-    domain = scene.get("domain")
-    mesh = domain.get("mesh") if isinstance(domain, dict) else None
-    if isinstance(mesh, str) and mesh and not Path(mesh).is_absolute():
-        scene = {**scene, "domain": {**domain, "mesh": str((folder / mesh).resolve())}}
-    return scene
-
-
-def _mesh_value(target: Target | None, value: Any, folder: Path) -> Any:
-    """An axis or ``set`` value for ``domain.mesh``, made absolute from the sweep's folder."""
-    if target is None or target.kind != "scene" or target.text.strip() != "domain.mesh":
-        return value
-    if isinstance(value, str) and value and not Path(value).is_absolute():
-        return str((folder / value).resolve())
-    return value
-
-
-def _base_scene(c: _Checker, raw: Any, base_dir: Path, source: str) -> tuple[dict[str, Any], str]:
+def _base_scene(
+    c: _Checker, raw: Any, base_dir: Path, source: str
+) -> tuple[dict[str, Any], str, str]:
+    """The base scene mapping, where it came from, and the folder its relative paths start
+    from (the scene file's real folder, as :func:`lptfoam.scene.load_scene` takes it; the
+    sweep file's for an inline ``[scene]``)."""
     if raw is None:
         c.add(
             "scene", "required: a scene file path (relative to the sweep file) or a [scene] table"
         )
-        return {}, ""
+        return {}, "", ""
     if isinstance(raw, dict):
-        return _absolute_mesh(raw, base_dir), f"{source} [scene]"
+        return raw, f"{source} [scene]", str(base_dir.resolve())
     if not isinstance(raw, str):
         c.add("scene", "must be a path string or a table")
-        return {}, ""
-    p = Path(raw)
+        return {}, "", ""
+    p = Path(raw).expanduser()
     if not p.is_absolute():
         p = base_dir / p
     try:
         data = tomllib.loads(p.read_text(encoding="utf-8"))
-        return _absolute_mesh(data, p.parent), os.path.normpath(p)
+        return data, os.path.normpath(p), str(p.resolve().parent)
     except OSError as exc:
         c.add("scene", f"cannot read {p}: {exc.strerror}")
     except tomllib.TOMLDecodeError as exc:
         c.add("scene", f"{p}: {exc}")
-    return {}, ""
+    return {}, "", ""
 
 
 def _target(c: _Checker, where: str, raw: Any) -> Target | None:

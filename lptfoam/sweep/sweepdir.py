@@ -225,6 +225,13 @@ def prepare(sweep_file: str | Path, out: str | Path | None = None) -> tuple[Swee
     return sweep, sd
 
 
+def mesh_dirs(manifest: dict[str, Any]) -> tuple[str, str]:
+    """(base scene folder, sweep file folder) of a prepared sweep (empty in older manifests:
+    relative mesh paths then start from the current directory, as they did)."""
+    spec = manifest.get("spec", {})
+    return spec.get("scene_dir", ""), spec.get("sweep_dir", "")
+
+
 def _write_chunk(args: tuple[str, list[dict[str, Any]]]) -> list[tuple[str, str]]:
     from lptfoam.sweep.cases import GenerationError, write_variant
 
@@ -235,7 +242,8 @@ def _write_chunk(args: tuple[str, list[dict[str, Any]]]) -> list[tuple[str, str]
     for d in chunk:
         case = CaseSpec.from_dict(d)
         try:
-            write_variant(manifest["base"], case, sd.case_path(case.case_id), manifest["name"])
+            write_variant(manifest["base"], case, sd.case_path(case.case_id), manifest["name"],
+                          mesh_dirs(manifest))  # fmt: skip
         except GenerationError as exc:
             failed.append((case.case_id, str(exc)))
     return failed

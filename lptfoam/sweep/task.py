@@ -29,7 +29,7 @@ from lptfoam.sweep.cases import CaseSpec, GenerationError, build_scene, is_fresh
 from lptfoam.sweep.paths import PathError, get_path
 from lptfoam.sweep.spec import SweepError
 from lptfoam.sweep.store import Store
-from lptfoam.sweep.sweepdir import STATUS_FILE, SweepDir, write_json_atomic
+from lptfoam.sweep.sweepdir import STATUS_FILE, SweepDir, mesh_dirs, write_json_atomic
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_BUSY, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 PROGRESS_EVERY = 1.0  # s between progress writes
@@ -151,12 +151,13 @@ def run_task(
     old_int = signal.signal(signal.SIGTERM, _raise_interrupt)
     try:
         try:
+            dirs = mesh_dirs(manifest)
             if is_fresh(rec.path, case):  # written ahead (sweep run --generate-only)
-                scene, plan = build_scene(manifest["base"], case)
+                scene, plan = build_scene(manifest["base"], case, mesh_dirs=dirs)
                 case_dir = rec.path
             else:
                 case_dir, scene, plan = write_variant(
-                    manifest["base"], case, rec.path, manifest.get("name", "")
+                    manifest["base"], case, rec.path, manifest.get("name", ""), dirs
                 )
         except (GenerationError, SweepError) as exc:
             rec.write(status="failed", kind="generation", message=str(exc), finished=time.time())

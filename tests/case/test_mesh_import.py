@@ -250,6 +250,14 @@ def test_polymesh_directory_is_copied_and_runs(data, tmp_path, of_env):
     result = run_case(case.path, timeout=300)
     assert result.ok, result.diagnosis
     assert result.summary.records[-1].n_parcels > 0
+    # a cellZones file lptfoam cannot read does not stop the import; a zone injection says why
+    broken = tmp_path / "broken"
+    subprocess.run(["cp", "-r", str(src), str(broken)], check=True)
+    (broken / "constant" / "polyMesh" / "cellZones").write_text("FoamFile { } 1 ( ? )")
+    d["domain"]["mesh"] = str(broken)
+    assert "cellZones unreadable" in problems(d)["injection[0].zone"]
+    d["injection"][0] = short(data)["injection"][0]  # the bundled fill injection
+    assert parse_scene(d, "x").domain.mesh_info.zones == {}
 
 
 @pytest.mark.openfoam

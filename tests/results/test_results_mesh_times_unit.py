@@ -212,16 +212,19 @@ def test_cell_zones_ascii_and_malformed(tmp_path):
 
     hdr = fw.header("regIOobject", "cellZones", False)
     p = tmp_path / "cellZones"
-    ok = b"2\n(\nbed\n{\n    type cellZone;\ncellLabels List<label> 3(4 5 6);\n}\n" \
-         b"top { type cellZone; cellLabels List<label> 0(); }\n)\n"  # fmt: skip
+    ok = b"3\n(\nbed\n{\n    type cellZone;\ncellLabels List<label> 3(4 5 6);\n}\n" \
+         b"top { type cellZone; flags List<bool> 2{0}; cellLabels 0(); }\n" \
+         b"bed(2) { cellLabels List<label> 1(7); inGroups List<word> 1(g); }\n)\n"  # fmt: skip
     p.write_bytes(hdr + ok + fw.END)
     got = read_cell_zones(p)
-    assert list(got) == ["bed", "top"] and got["bed"].tolist() == [4, 5, 6] and not len(got["top"])
+    assert list(got) == ["bed", "top", "bed(2)"] and got["bed"].tolist() == [4, 5, 6]
+    assert not len(got["top"]) and got["bed(2)"].tolist() == [7]
     for bad in (
         b"3\n(\nbed { type cellZone; cellLabels List<label> 1(4); }\n)\n",  # count
         b"1\n(\nbed { type cellZone; }\n)\n",  # no cellLabels
         b"1\n(\nbed { type cellZone; cellLabels List<scalar> 1(4); }\n)\n",
         b"1\n(\nbed { type cellZone; cellLabels List<label> 2(4); }\n)\n",  # short list
+        b"2\n(\nbed { cellLabels 1(4); }\nbed { cellLabels 1(5); }\n)\n",  # twice
     ):
         p.write_bytes(hdr + bad + fw.END)
         with pytest.raises(FoamReadError):

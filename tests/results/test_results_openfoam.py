@@ -355,3 +355,34 @@ def test_cell_zones_of_blockmesh(tmp_path, of_env, tutorials, fmt):
     assert sorted(zones["lower"].tolist()) == np.flatnonzero(z < 0.4).tolist()
     assert sorted(zones["upper"].tolist()) == np.flatnonzero(z > 0.4).tolist()
     assert read_cell_zones(case / "constant" / "polyMesh" / "noSuchFile") == {}
+
+
+_TOPOSET = """FoamFile {{ version 2.0; format ascii; class dictionary; object topoSetDict; }}
+actions (
+  {{ name nothing; type cellSet; action new; source boxToCell; box (5 5 5) (6 6 6); }}
+  {{ name bed(1); type cellSet; action new; source boxToCell; box (0 0 0) (1 1 0.4); }}
+);
+"""
+
+
+@pytest.mark.parametrize("fmt", ["ascii", "binary"])
+def test_cell_zones_from_topo_set(tmp_path, of_env, tutorials, fmt):
+    # topoSet + setsToZones as users make them: an empty zone (v1912 writes "cellLabels 0();"
+    # or, binary, "cellLabels 0;" without List<label>) and a name with parentheses
+    import subprocess
+
+    from lptfoam.results.mesh import read_cell_zones
+
+    case = tmp_path / "zones"
+    shutil.copytree(tutorials / "MPPICFoam" / "column" / "system", case / "system")
+    cd = case / "system" / "controlDict"
+    cd.write_text(cd.read_text().replace("writeFormat     ascii;", f"writeFormat     {fmt};"))
+    (case / "system" / "blockMeshDict").write_text(_BLOCKS.format())
+    (case / "system" / "topoSetDict").write_text(_TOPOSET.format())
+    for app in (["blockMesh"], ["topoSet"], ["setsToZones", "-noFlipMap"]):
+        subprocess.run(app, cwd=case, env=of_env, check=True, capture_output=True)
+    zones = read_cell_zones(case / "constant" / "polyMesh" / "cellZones")
+    z = read_mesh(case).cell_centres[:, 2]
+    assert sorted(zones) == ["bed(1)", "lower", "nothing", "upper"]
+    assert len(zones["nothing"]) == 0
+    assert sorted(zones["bed(1)"].tolist()) == np.flatnonzero(z < 0.4).tolist()

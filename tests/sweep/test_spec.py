@@ -297,7 +297,8 @@ def test_paths():
 
 def test_relative_mesh_paths_resolve_from_the_file_that_names_them(tmp_path, monkeypatch):
     # the base scene's mesh is relative to the scene file, an axis's mesh to the sweep file;
-    # neither depends on where lptfoam runs from
+    # neither depends on where lptfoam runs from, and the stored values (case ids, digest)
+    # stay as written
     import shutil
 
     scene_dir, sweep_dir = tmp_path / "scenes", tmp_path / "sweeps"
@@ -312,15 +313,32 @@ def test_relative_mesh_paths_resolve_from_the_file_that_names_them(tmp_path, mon
         values = ["alt/duct-copy.msh"]
         [axes.d]
         field = "particles.diameter"
-        values = [1e-4]
+        values = [1e-4, 2e-4]
+        [[design]]
+        kind = "list"
+        points = [{ mesh = "alt/duct-copy.msh", d = 1e-4 }]
     """
     path = write_sweep(sweep_dir / "s.toml", body, scene="../scenes/imported-mesh.toml")
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
     monkeypatch.chdir(elsewhere)
     sw = load_sweep(path)
-    assert sw.base["domain"]["mesh"] == str((scene_dir / "meshes" / "step-duct.msh").resolve())
-    (case,) = build_cases(sw)
-    check_cases(sw, [case])  # every case's scene validates: both meshes are found
-    _, scene, _ = write_variant(sw.base, case, tmp_path / "case")
-    assert scene.domain.mesh == str((sweep_dir / "alt" / "duct-copy.msh").resolve())
+    assert sw.base["domain"]["mesh"] == "meshes/step-duct.msh"  # as written
+    cases = build_cases(sw)
+    check_cases(sw, cases)  # every case's scene validates: the mesh is found
+    for case in cases:
+        assert "tmp" not in case.case_id  # no folder names in the ids
+        _, scene, _ = write_variant(sw.base, case, tmp_path / case.case_id,
+                                    mesh_dirs=sw.mesh_dirs)  # fmt: skip
+        assert scene.domain.mesh == str((sweep_dir / "alt" / "duct-copy.msh").resolve())
+    # the base scene's own mesh, found from its folder (no axis sets domain.mesh)
+    body2 = """
+        [axes.d]
+        field = "particles.diameter"
+        values = [1e-4]
+    """
+    sw2 = load_sweep(write_sweep(sweep_dir / "s2.toml", body2,
+                                 scene="../scenes/imported-mesh.toml"))  # fmt: skip
+    (case,) = build_cases(sw2)
+    _, scene, _ = write_variant(sw2.base, case, tmp_path / "base-mesh", mesh_dirs=sw2.mesh_dirs)
+    assert scene.domain.mesh == str((scene_dir / "meshes" / "step-duct.msh").resolve())
