@@ -831,7 +831,7 @@ class FoamFileReader:
         pieces = self._ascii_pieces(last)
         parse = lambda pc: self._parse_flat_piece(pc, ncomp, pdt)  # noqa: E731
         for vals in _map_pieces(pieces, parse, self):
-            k = len(vals[0]) if isinstance(vals, list) else len(vals)
+            k = _rows(vals)
             if out is None:
                 parts.append(np.column_stack(vals) if isinstance(vals, list) else vals)
                 continue
@@ -892,7 +892,7 @@ class FoamFileReader:
         pieces = self._ascii_pieces(last)
         fn = lambda pc: self._parse_record_piece(pc, nscalar, nlabel)  # noqa: E731
         for s_vals, l_vals in _map_pieces(pieces, fn, self):
-            k = len(s_vals[0]) if isinstance(s_vals, list) else len(s_vals)
+            k = _rows(s_vals)
             if done + k > n:
                 raise self.error(f"record list: more than the declared {n} records")
             cols = l_vals if isinstance(l_vals, list) else [l_vals]
@@ -1061,6 +1061,11 @@ def _map_pieces(pieces: Iterator[bytes | _Range], fn, reader: FoamFileReader):
 
 
 _ONLY_COMMENTS = re.compile(rb"(?:\s+|//[^\n]*(?:\n|$)|/\*.*?\*/)*", re.S)
+
+
+def _rows(vals: np.ndarray | list[np.ndarray]) -> int:
+    """Rows of a piece's values: a 2-D block or its columns."""
+    return len(vals[0]) if isinstance(vals, list) else len(vals)
 
 
 def _put(out: np.ndarray, row: int, vals: np.ndarray | list[np.ndarray]) -> None:

@@ -21,7 +21,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .foamfile import FoamFileReader, FoamReadError, _np_numbers, _ParseFailed, _to_label
+from .foamfile import (
+    FoamFileReader,
+    FoamReadError,
+    _np_numbers,
+    _ParseFailed,
+    _to_label,
+    resolve_path,
+)
 
 __all__ = [
     "Mesh",
@@ -350,8 +357,6 @@ def read_cell_zones(path: str | Path) -> dict[str, np.ndarray]:
     (OpenFOAM leaves out ``List<label>`` for an empty zone: ``cellLabels 0();``, binary
     ``cellLabels 0;``); other entries of a zone are skipped. A missing file means no zones.
     """
-    from .foamfile import resolve_path
-
     try:
         p = resolve_path(path)
     except FileNotFoundError:

@@ -118,8 +118,11 @@ def _columns(pd, key: tuple, options: dict[str, Any], data, skip: int, skip_line
 
 
 def _count(data: bytes, byte: bytes) -> int:
-    """Occurrences of one byte (numpy: ~4x faster than ``bytes.count`` on MB pieces)."""
-    return int(np.count_nonzero(np.frombuffer(data, np.uint8) == byte[0]))
+    """Occurrences of one byte (numpy: ~4x faster than ``bytes.count`` on MB pieces), into
+    this thread's scratch mask."""
+    m = _local.scratch(len(data))[2]
+    np.equal(np.frombuffer(data, np.uint8), _U8[byte[0]], out=m)
+    return int(np.count_nonzero(m))
 
 
 def table(pd, piece: bytes, ncomp: int, dtype) -> list[np.ndarray]:
@@ -185,10 +188,9 @@ def records(
 
     The parentheses become spaces (no deletion), so a line reads `` s0 .. sk  l0 .. lm``:
     fields 0 and nscalar + 1 are empty and skipped by ``usecols``. With ``usecols`` pandas
-    ignores surplus fields, so the layout is checked by counting: one ``(`` and one ``)`` per
-    record (two per
-    record) and exactly nscalar + nlabel + 1 spaces after the mapping (OpenFOAM's layout); a
-    line with an extra field, two records on a line or doubled spaces raise.
+    ignores surplus fields, so the layout is checked by counting: two parentheses per record
+    and exactly nscalar + nlabel + 1 spaces after the mapping (OpenFOAM's layout); a line
+    with an extra field, two records on a line or doubled spaces raise.
     """
     text, parens, spaces = _blank_parens(piece)
     scal_cols = list(range(1, nscalar + 1))

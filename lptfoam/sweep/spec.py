@@ -228,14 +228,9 @@ class Sweep:
     execution: Execution
     slurm: SlurmOptions
     description: str = ""
-    #: where a relative ``domain.mesh`` starts: the base scene's folder (its value from the
-    #: base scene) or the sweep file's folder (a value set by the sweep); see mesh_dirs()
-    scene_dir: str = ""
-    sweep_dir: str = ""
-
-    @property
-    def mesh_dirs(self) -> tuple[str, str]:
-        return self.scene_dir, self.sweep_dir
+    #: where a relative ``domain.mesh`` starts: (the base scene's folder, for its own value;
+    #: the sweep file's folder, for a value the sweep sets); see cases.build_scene
+    mesh_dirs: tuple[str, str] = ("", "")
 
     @property
     def param_names(self) -> list[str]:
@@ -266,8 +261,7 @@ class Sweep:
             "description": self.description,
             "source": self.source,
             "base_source": self.base_source,
-            "scene_dir": self.scene_dir,
-            "sweep_dir": self.sweep_dir,
+            "mesh_dirs": list(self.mesh_dirs),
             "axes": {
                 a.name: {"field": str(a.target) if a.target else None, "label": a.label}
                 for a in self.axes.values()
@@ -443,8 +437,7 @@ def parse_sweep(
         text=text if text is not None else json.dumps(data, sort_keys=True, default=str),
         base=base,
         base_source=base_source,
-        scene_dir=scene_dir,
-        sweep_dir=str(Path(base_dir).resolve()),
+        mesh_dirs=(scene_dir, str(Path(base_dir).resolve())),
         sets=sets,
         axes=axes,
         derived=derived,

@@ -228,8 +228,8 @@ def prepare(sweep_file: str | Path, out: str | Path | None = None) -> tuple[Swee
 def mesh_dirs(manifest: dict[str, Any]) -> tuple[str, str]:
     """(base scene folder, sweep file folder) of a prepared sweep (empty in older manifests:
     relative mesh paths then start from the current directory, as they did)."""
-    spec = manifest.get("spec", {})
-    return spec.get("scene_dir", ""), spec.get("sweep_dir", "")
+    scene_dir, sweep_dir = manifest.get("spec", {}).get("mesh_dirs", ("", ""))
+    return scene_dir, sweep_dir
 
 
 def _write_chunk(args: tuple[str, list[dict[str, Any]]]) -> list[tuple[str, str]]:

@@ -333,20 +333,40 @@ boundary ( walls {{ type wall; faces ( (0 3 2 1) (8 9 10 11) (0 1 5 4) (4 5 9 8)
 """
 
 
-@pytest.mark.parametrize("fmt", ["ascii", "binary"])
-def test_cell_zones_of_blockmesh(tmp_path, of_env, tutorials, fmt):
-    # blockMesh names each block's cells as a cellZone; the zones are checked against the
-    # cell centres (lower block: z < 0.4) computed from the mesh itself
-    import subprocess
+_TOPOSET = """FoamFile {{ version 2.0; format ascii; class dictionary; object topoSetDict; }}
+actions (
+  {{ name nothing; type cellSet; action new; source boxToCell; box (5 5 5) (6 6 6); }}
+  {{ name bed(1); type cellSet; action new; source boxToCell; box (0 0 0) (1 1 0.4); }}
+);
+"""
 
-    from lptfoam.results.mesh import read_cell_zones
+
+def _zoned_mesh(tmp_path, of_env, tutorials, fmt: str, topo_set: bool = False):
+    """The two-block mesh in ``fmt`` (blockMesh; with ``topo_set`` also topoSet and
+    setsToZones); returns the case folder."""
+    import subprocess
 
     case = tmp_path / "zones"
     shutil.copytree(tutorials / "MPPICFoam" / "column" / "system", case / "system")
     cd = case / "system" / "controlDict"
     cd.write_text(cd.read_text().replace("writeFormat     ascii;", f"writeFormat     {fmt};"))
     (case / "system" / "blockMeshDict").write_text(_BLOCKS.format())
-    subprocess.run(["blockMesh"], cwd=case, env=of_env, check=True, capture_output=True)
+    apps = [["blockMesh"]]
+    if topo_set:
+        (case / "system" / "topoSetDict").write_text(_TOPOSET.format())
+        apps += [["topoSet"], ["setsToZones", "-noFlipMap"]]
+    for app in apps:
+        subprocess.run(app, cwd=case, env=of_env, check=True, capture_output=True)
+    return case
+
+
+@pytest.mark.parametrize("fmt", ["ascii", "binary"])
+def test_cell_zones_of_blockmesh(tmp_path, of_env, tutorials, fmt):
+    # blockMesh names each block's cells as a cellZone; the zones are checked against the
+    # cell centres (lower block: z < 0.4) computed from the mesh itself
+    from lptfoam.results.mesh import read_cell_zones
+
+    case = _zoned_mesh(tmp_path, of_env, tutorials, fmt)
     zones_file = case / "constant" / "polyMesh" / "cellZones"
     assert (b"format      binary;" in zones_file.read_bytes()) == (fmt == "binary")
     zones = read_cell_zones(zones_file)
@@ -357,30 +377,13 @@ def test_cell_zones_of_blockmesh(tmp_path, of_env, tutorials, fmt):
     assert read_cell_zones(case / "constant" / "polyMesh" / "noSuchFile") == {}
 
 
-_TOPOSET = """FoamFile {{ version 2.0; format ascii; class dictionary; object topoSetDict; }}
-actions (
-  {{ name nothing; type cellSet; action new; source boxToCell; box (5 5 5) (6 6 6); }}
-  {{ name bed(1); type cellSet; action new; source boxToCell; box (0 0 0) (1 1 0.4); }}
-);
-"""
-
-
 @pytest.mark.parametrize("fmt", ["ascii", "binary"])
 def test_cell_zones_from_topo_set(tmp_path, of_env, tutorials, fmt):
     # topoSet + setsToZones as users make them: an empty zone (v1912 writes "cellLabels 0();"
     # or, binary, "cellLabels 0;" without List<label>) and a name with parentheses
-    import subprocess
-
     from lptfoam.results.mesh import read_cell_zones
 
-    case = tmp_path / "zones"
-    shutil.copytree(tutorials / "MPPICFoam" / "column" / "system", case / "system")
-    cd = case / "system" / "controlDict"
-    cd.write_text(cd.read_text().replace("writeFormat     ascii;", f"writeFormat     {fmt};"))
-    (case / "system" / "blockMeshDict").write_text(_BLOCKS.format())
-    (case / "system" / "topoSetDict").write_text(_TOPOSET.format())
-    for app in (["blockMesh"], ["topoSet"], ["setsToZones", "-noFlipMap"]):
-        subprocess.run(app, cwd=case, env=of_env, check=True, capture_output=True)
+    case = _zoned_mesh(tmp_path, of_env, tutorials, fmt, topo_set=True)
     zones = read_cell_zones(case / "constant" / "polyMesh" / "cellZones")
     z = read_mesh(case).cell_centres[:, 2]
     assert sorted(zones) == ["bed(1)", "lower", "nothing", "upper"]
