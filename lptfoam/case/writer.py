@@ -14,6 +14,7 @@ from lptfoam.advisor.plan import Plan
 from lptfoam.case.context import CaseContext, build_context
 from lptfoam.case.positions import format_positions
 from lptfoam.case.render import render
+from lptfoam.foam.atomic import classify
 from lptfoam.foam.casedir import CaseDir
 from lptfoam.foam.meshinfo import copy_mesh
 from lptfoam.scene import Scene
@@ -127,6 +128,12 @@ def write_case(
             shutil.rmtree(old, ignore_errors=True)
         else:
             os.replace(tmp, dest)
+    except OSError as err:  # a full disk or a refused folder names the folder, not the cwd
+        shutil.rmtree(tmp, ignore_errors=True)
+        failed = classify(err, dest.parent, sum(len(t) for t in files.values()))
+        if failed is err:
+            raise
+        raise failed from err
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
