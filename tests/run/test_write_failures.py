@@ -81,6 +81,10 @@ def test_disk_fills_during_a_run_then_resume_recovers(tmpfs, of_env, monkeypatch
     assert rec["ok"] and rec["diagnosis"]["kind"] == "success"
     # and the record says what a resumed run is (v1912 restarts the random generator)
     assert any("a different sample" in n and "isotropyModel stochastic" in n for n in rec["notes"])
+    # and so does the report
+    rep = lptfoam("report", str(case))
+    assert rep.returncode == 0, rep.stdout + rep.stderr
+    assert "a different sample" in (case / "report.html").read_text()
     assert tree_hashes(case, ["0.01", "0.02"]) == kept
     n, mass_end = cloud_mass(case, "0.1")  # a closed column: every parcel is still there
     assert n == 3000 and mass_end == pytest.approx(mass, rel=1e-9)
