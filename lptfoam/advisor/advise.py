@@ -27,6 +27,7 @@ from lptfoam.advisor.thresholds import (
     P_SOLID_REF,
     SRC_LECTURE_OPEN,
 )
+from lptfoam.advisor.unmodelled import warn_unmodelled
 from lptfoam.models.base import ICO
 from lptfoam.physics import regime
 from lptfoam.scene import Scene
@@ -180,6 +181,7 @@ def advise(scene: Scene) -> Plan:
     choose_parcels(scene, plan, n_p, budget)
     choose_time_step(scene, plan)
     _warn_limits(scene, plan)
+    warn_unmodelled(scene, plan)
     return plan
 
 

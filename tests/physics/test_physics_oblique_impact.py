@@ -122,7 +122,8 @@ def test_openfoam_v1912_runs_the_law_of_openfoam_wall_impact(tmp_path, of_env):
     contact step: the rebound of every sphere matches the re-derived law to 1e-6."""
     from lptfoam.advisor.advise import advise
     from lptfoam.case.writer import write_case
-    from lptfoam.results import list_times, read_cloud
+    from lptfoam.foam.casedir import list_times
+    from lptfoam.results import read_cloud
     from lptfoam.run.runner import run_case
     from lptfoam.scene import parse_scene
 

@@ -1,0 +1,92 @@
+"""The advisor warns about physics a kinematic cloud leaves out, against published numbers
+(issue 16, item 6)."""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from lptfoam.advisor.advise import advise
+from lptfoam.scene import parse_scene
+
+CASES = Path(__file__).resolve().parents[2] / "cases"
+
+
+def duct(diameter: float, **fluid: float):
+    data = tomllib.loads((CASES / "aerosol-duct.toml").read_text())
+    data["particles"]["diameter"] = diameter
+    data["fluid"].update(fluid)
+    return advise(parse_scene(data, "duct"))
+
+
+def topics(plan) -> set[str]:
+    return {w.topic for w in plan.warnings}
+
+
+def test_slip_of_a_1_um_particle_in_air_matches_hinds():
+    # Hinds (1999) Aerosol Technology, Table A.11: C_c = 1.168 at 1.0 um in air at 20 C, 1 atm
+    # (mean free path 0.0665 um); the scene's air: mu 1.8e-5 Pa s, rho 1.2 kg/m3
+    plan = duct(1.0e-6)
+    assert plan.q("cunningham_slip") == pytest.approx(1.168, rel=0.01)
+    (w,) = [w for w in plan.warnings if w.topic == "slip"]
+    assert "C_c threshold 1.01" in w.message and "Davies (1945)" in w.source
+
+
+def test_no_slip_warning_for_the_20_um_duct():
+    # Hinds Table A.11: C_c = 1.008 at 20 um, below the 1 % drag error that is reported
+    plan = duct(2.0e-5)
+    assert plan.q("cunningham_slip") == pytest.approx(1.008, abs=0.002)
+    assert "slip" not in topics(plan) and "brownian" not in topics(plan)
+
+
+def test_brownian_motion_of_a_settling_nanoparticle():
+    # a 0.1 um sphere in still air: Hinds Table A.11 gives D = 6.75e-10 m2/s (with slip); the
+    # plan compares it with Stokes settling (no slip), u_t = rho_p d^2 g / (18 mu)
+    data = tomllib.loads((CASES / "aerosol-duct.toml").read_text())
+    data["particles"]["diameter"] = 1.0e-7
+    data["fluid"]["velocity"] = [0.0, 0.0, 0.0]
+    for patch in data["domain"]["patches"]:
+        patch.update(kind="wall", particles="stick")
+        patch.pop("velocity", None)
+    data["injection"] = [{"kind": "fill", "region": {"min": [0.0, 0.0, 0.0],
+                                                     "max": [0.2, 0.05, 0.05]},
+                          "volume_fraction": 1e-7}]  # fmt: skip
+    plan = advise(parse_scene(data, "box"))
+    u_t = 2500.0 * 1e-14 * 9.81 / (18 * 1.8e-5)
+    pe = u_t * 1e-7 / 6.75e-10 * (1.81e-5 / 1.8e-5)  # Hinds' D is for mu = 1.81e-5 Pa s
+    assert plan.q("brownian_peclet") == pytest.approx(pe, rel=0.05)
+    assert "brownian" in topics(plan)
+
+
+def test_cohesion_of_a_dense_fine_glass_powder():
+    # van der Waals force of two 10 um glass spheres at contact, F = A d / (24 z0^2) with the
+    # Hamaker constant of fused quartz 6.3e-20 J (Israelachvili, Intermolecular and Surface
+    # Forces) and z0 = 0.4 nm, against the weight rho_p pi d^3 g / 6
+    data = tomllib.loads((CASES / "collision-box.toml").read_text())
+    data["particles"]["diameter"] = 1.0e-5
+    data.get("model", {}).pop("parcels_per_cell", None)
+    plan = advise(parse_scene(data, "powder"))
+    d, rho = 1.0e-5, data["particles"]["density"]
+    bond = 6.3e-20 * d / (24 * 0.4e-9**2) / (rho * math.pi * d**3 / 6 * 9.81)
+    assert plan.q("granular_bond") == pytest.approx(bond, rel=1e-3)
+    # Geldart (1973): group C (cohesive) below ~30 um in a gas
+    (w,) = [w for w in plan.warnings if w.topic == "cohesion"]
+    assert "Geldart (1973)" in w.source
+
+
+def test_no_cohesion_warning_for_the_settling_column():
+    # 0.3 mm glass beads fluidize and settle freely (Geldart group B), although the
+    # smooth-sphere Bond number of 0.3 mm beads exceeds 1
+    plan = advise(parse_scene(tomllib.loads((CASES / "settling-column.toml").read_text()), "c"))
+    assert plan.q("granular_bond") > 1.0 and "cohesion" not in topics(plan)
+
+
+def test_no_cohesion_warning_for_2_mm_beads_and_nothing_in_a_liquid():
+    box = advise(parse_scene(tomllib.loads((CASES / "collision-box.toml").read_text()), "box"))
+    assert "cohesion" not in topics(box) and box.q("granular_bond") < 1.0
+    water = duct(1.0e-6, density=998.0, viscosity=1.0e-3)
+    assert not {"slip", "brownian", "cohesion"} & topics(water)
+    assert "cunningham_slip" not in water.quantities
