@@ -13,6 +13,7 @@ import re
 from pathlib import Path
 
 __all__ = [
+    "CONTROL_DICT",
     "DECOMPOSE_DICT",
     "INCOMPLETE_DIR",
     "METRICS_FILE",
@@ -24,6 +25,7 @@ __all__ = [
     "STATUS_FILE",
     "SWEEP_FILE",
     "CaseDir",
+    "NotACase",
     "is_decomposed",
     "latest_time",
     "list_processor_dirs",
@@ -52,6 +54,12 @@ REPORT_FILE = "report.html"
 INCOMPLETE_DIR = ".lptfoam-incomplete"
 #: the decomposition lptfoam writes when the case's own cannot be used (relative to the case)
 DECOMPOSE_DICT = "system/decomposeParDict.lptfoam"
+#: the file every OpenFOAM case has: a folder without it is not a case
+CONTROL_DICT = "system/controlDict"
+
+
+class NotACase(ValueError):
+    """A folder given as an OpenFOAM case is none (bad input: it has no system/controlDict)."""
 
 
 def _beside(name: str) -> property:
@@ -72,12 +80,18 @@ class CaseDir:
     report_file = _beside(REPORT_FILE)
     incomplete_dir = _beside(INCOMPLETE_DIR)
     decompose_dict = _beside(DECOMPOSE_DICT)
+    control_dict = _beside(CONTROL_DICT)
 
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
 
     def __repr__(self) -> str:
         return f"CaseDir({str(self.path)!r})"
+
+    def require_case(self) -> None:
+        """Raise :class:`NotACase` unless the folder holds ``system/controlDict``."""
+        if not self.control_dict.is_file():
+            raise NotACase(f"{self.path}: not an OpenFOAM case (no {CONTROL_DICT})")
 
     def times(self) -> list[tuple[float, str]]:
         """The numeric time folders, ``(value, name)`` sorted (see :func:`list_times`)."""

@@ -269,8 +269,8 @@ def write_report(
     """
     case = Path(case).resolve()
     out = Path(out_dir).resolve() if out_dir else case
+    results = load_results(case)  # refuses a folder that is not a case, before writing
     out.mkdir(parents=True, exist_ok=True)
-    results = load_results(case)
     if on_warning is not None:
         for w in results.warnings:
             on_warning(w)

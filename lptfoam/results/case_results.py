@@ -131,8 +131,10 @@ def _snapshot(case: Path, t: float, name: str, cloud: str, rho0: float | None,
 
 def load_results(case: str | Path, cloud: str = "kinematicCloud") -> Results:
     """Read every time directory of ``case`` (serial layout); the ones that cannot be used
-    are skipped and named in :attr:`Results.warnings`."""
+    are skipped and named in :attr:`Results.warnings`. :class:`~lptfoam.foam.casedir.NotACase`
+    when ``case`` has no ``system/controlDict``."""
     case = Path(case)
+    CaseDir(case).require_case()
     warnings: list[str] = []
     mesh = None
     if (case / "constant" / "polyMesh" / "owner").exists():
