@@ -1,0 +1,90 @@
+"""The report's "Accuracy" section: the verification case nearest to a run, and its errors.
+
+A run's own numerical error needs a ladder of runs (``lptfoam converge``); what one report can
+say at no cost is how well the same solver and sub-models did on the nearest case of
+``lptfoam verify`` (docs/verification.md), whose measured errors are in
+``docs/verification/verification.json`` (packaged as ``lptfoam/verification.json``). The
+nearest case is chosen from the plan's decisions, in the order of :data:`NEAREST`: the first
+rule whose models the plan uses.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+__all__ = ["NEAREST", "Accuracy", "accuracy", "verification_results"]
+
+
+@dataclass(frozen=True)
+class Rule:
+    """A verification case and the decisions a plan must have for it to be the nearest."""
+
+    case: str
+    needs: dict[str, tuple[str, ...]]  #: decision key -> values that match
+    why: str
+
+
+#: first match wins: the most specific physics first
+NEAREST: tuple[Rule, ...] = (
+    Rule("dispersion", {"dispersion": ("stochasticDispersionRAS", "gradientDispersionRAS")},
+         "turbulent dispersion (discrete random walk)"),
+    Rule("column", {"solver": ("MPPICFoam",), "packing": ("implicit",)},
+         "MPPICFoam with implicit packing (a settling bed)"),
+    Rule("fluidized-bed", {"solver": ("MPPICFoam",)}, "MPPICFoam with explicit packing"),
+    Rule("pair-contact", {"solver": ("DPMFoam",), "collisions": ("pairCollision",)},
+         "DPMFoam with soft-sphere pair contacts"),
+    Rule("soft-sphere", {"collisions": ("pairCollision",)}, "soft-sphere wall contacts"),
+    Rule("settling", {}, "single-particle drag and time integration"),
+)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Accuracy:
+    """What the report shows: the case, why it is the nearest, its rows and when it was run."""
+
+    case: str
+    why: str
+    rows: list[dict[str, Any]]
+    run: str  #: e.g. "full set, 2026-12-13, OpenFOAM v1912"
+
+
+def verification_results() -> Path | None:
+    """The packaged verification results, else the source tree's (None if neither exists)."""
+    package = Path(__file__).resolve().parents[1]
+    for path in (package / "verification.json",
+                 package.parent / "docs" / "verification" / "verification.json"):  # fmt: skip
+        if path.is_file():
+            return path
+    return None
+
+
+def nearest_case(decisions: dict[str, Any]) -> Rule:
+    """The first rule of :data:`NEAREST` whose decisions the plan has."""
+    for rule in NEAREST:
+        if all(str(decisions.get(k)) in v for k, v in rule.needs.items()):
+            return rule
+    return NEAREST[-1]
+
+
+def accuracy(plan: dict[str, Any] | None, results: Path | None = None) -> Accuracy | None:
+    """The Accuracy section for a case's plan (``lptfoam-plan.json``), or None without a plan
+    or without verification results."""
+    path = results or verification_results()
+    if not plan or path is None:
+        return None
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    decisions = {d.get("key"): d.get("value") for d in plan.get("decisions", [])}
+    rule = nearest_case(decisions)
+    rows = [r for o in data.get("outcomes", []) if o.get("case") == rule.case
+            for r in o.get("rows", [])]  # fmt: skip
+    if not rows:
+        return None
+    meta = data.get("meta", {})
+    run = f"{meta.get('mode', '')} set, {meta.get('date', '')}, OpenFOAM {meta.get('openfoam', '')}"
+    return Accuracy(rule.case, rule.why, rows, run)
