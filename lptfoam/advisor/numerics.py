@@ -11,6 +11,7 @@ from lptfoam.advisor.thresholds import (
     COLLISION_STEPS,
     MAX_SUBCYCLES,
     PARCEL_COURANT,
+    SRC_CONTACT_STEPS,
     SRC_OF_PAIR,
 )
 from lptfoam.models import registry
@@ -77,7 +78,8 @@ def _collision_parameters(scene: Scene, plan: Plan, dt: float) -> float:
         f"{'Hertz' if b == 1.5 else 'linear'} contact (b = {b}); alpha = {alpha:.4g} gives "
         f"restitution {p.restitution} (OpenFOAM's force law integrated); {steps} steps per "
         "contact",
-        basis="e", basis_value=p.restitution, source=SRC_OF_PAIR, advised=pair))  # fmt: skip
+        basis="e", basis_value=p.restitution, source=f"{SRC_OF_PAIR}; {SRC_CONTACT_STEPS}",
+        advised=pair))  # fmt: skip
     return MAX_SUBCYCLES * t_min / steps
 
 

@@ -16,6 +16,8 @@ LIFT_RATIO = 0.05
 #: turbulent dispersion matters while particles respond to the energetic eddies
 DISPERSION_STOKES_MAX = 10.0
 MAX_SUBCYCLES = 200
+#: contact steps per collision: the fewest of 4, 12, 24, 48, 96 that meets the pair-contact
+#: check's tolerances (3 % on e, 5 % on the contact time; lptfoam verify, full set)
 COLLISION_STEPS = 12
 ANALYTICAL_DT_RATIO = 0.1
 #: largest dt / tau_v with the virtual-mass and pressure-gradient forces in a dense (MPPIC)
@@ -34,4 +36,9 @@ SRC_SAFFMAN = "Saffman (1965) J. Fluid Mech. 22:385; Mei (1992) Int. J. Multipha
 SRC_KOCH_HILL = "Koch & Hill (2001) Annu. Rev. Fluid Mech. 33:619 (lecture: dense flows)"
 SRC_DRW = "lecture: discrete random walk, eddy lifetime C_l k/epsilon; Gosman & Ioannides (1983)"
 SRC_OF_PAIR = "OpenFOAM v1912 PairSpringSliderDashpot: Hertz b = 1.5, sub-cycles from t_min"
+SRC_CONTACT_STEPS = (
+    "measured, lptfoam verify pair-contact (e = 0.5, 2 m/s): 12 steps per contact give e within "
+    "1.7 % and the contact time within 2.1 % of OpenFOAM's damped law, 4 steps 27 % and 21 %, "
+    "48 steps 0.07 % and 0.5 % (docs/verification.md)"
+)
 SRC_LECTURE_OPEN = "lecture: status of LPT model development (open issues)"
