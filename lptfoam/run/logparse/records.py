@@ -271,3 +271,12 @@ def _float(s: str | float | int | None) -> float | None:
         return float(s)
     except ValueError:
         return float("nan")
+
+
+def _int(s: str) -> int | None:
+    """A printed count as int (also one printed as a float); None for text that is not one."""
+    try:
+        return int(s)
+    except ValueError:
+        f = _float(s)
+        return int(f) if f is not None and math.isfinite(f) else None

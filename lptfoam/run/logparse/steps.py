@@ -1,0 +1,249 @@
+"""The time loop of a solver log: one :class:`StepRecord` per time step, with its cloud block.
+
+``Courant Number`` and ``deltaT`` lines come before the ``Time = t`` line of their step and are
+held until it starts; a step ends with its ``ExecutionTime`` line (or the next step's start).
+"""
+
+from __future__ import annotations
+
+import re
+
+from .header import end_header
+from .records import LogSummary, StepRecord, _float, _int
+
+__all__ = ["StepLines"]
+
+_NUM = r"[-+]?(?:nan|inf(?:inity)?|(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)"
+_COURANT = re.compile(rf"^Courant Number mean: ({_NUM}) max: ({_NUM})")
+_DELTAT = re.compile(rf"^deltaT = ({_NUM})")
+_TIME = re.compile(rf"^Time = ({_NUM})\s*$")
+_EXEC = re.compile(rf"^ExecutionTime = ({_NUM}) s\s+ClockTime = ({_NUM}) s")
+_CLOUDVAL = re.compile(r"^\s+([A-Za-z|][A-Za-z |]*?[A-Za-z|])\s+= (.*)$")
+_ADDED = re.compile(r"^\s+Added (\d+) new parcels")
+_SUBCYC = re.compile(r"^\s+(\d+) move-collide subCycles")
+_INJECTOR = re.compile(r"^\s+Injector (.+):\s*$")
+_FATE = re.compile(r"^\s+Parcel fate:?\s*(?:patch )?(.*?)\s*\(number, mass\)\s*$")
+_DASH = re.compile(rf"^\s+- (.+?)\s+= ({_NUM}),? ?({_NUM})?\s*$")
+_CONT = re.compile(rf"^time step continuity errors : sum local = ({_NUM})")
+_SOLVING = re.compile(r"^Solving (\S+) cloud ")
+_NANINF = re.compile(r"(?<![\w.])[-+]?(?:nan|inf)(?![\w.])")
+
+
+class StepLines:
+    """Reads the master's lines of the time loop into ``summary.records``; ``line`` returns a
+    StepRecord when a step completes.  The banner lasts until ``in_header`` turns False."""
+
+    def __init__(self, summary: LogSummary) -> None:
+        self._s = summary
+        self.cur: StepRecord | None = None
+        self.pending_courant: tuple[float | None, float | None] | None = None
+        self._pending_dt: float | None = None
+        self._pending_nan = False
+        self._ctx: tuple[str, str] | None = None  # ("injector"|"fate", name)
+        self.in_header = True
+        self._in_loop = False
+
+    def end_header(self) -> None:
+        self.in_header = False
+        end_header(self._s)
+
+    def line(self, line: str, stripped: str) -> StepRecord | None:
+        s = self._s
+        cur = self.cur
+        if not stripped:
+            return None
+        c0 = stripped[0]
+
+        # nan / inf anywhere in numeric output of the time loop
+        if self._in_loop and ("nan" in line or "inf" in line) and _NANINF.search(line):
+            s.nan_count += 1
+            if not s.has_nan:
+                s.has_nan = True
+                s.first_nan_line = stripped[:300]
+                s.first_nan_time = cur.time if cur is not None else None
+            if cur is not None:
+                cur.has_nan = True
+            else:
+                self._pending_nan = True
+
+        if c0 == "C" and stripped.startswith("Courant Number"):
+            m = _COURANT.match(stripped)
+            if m:
+                self._in_loop = True
+                self.in_header = False
+                rec = None
+                if cur is not None:  # a step without ExecutionTime line: close it
+                    rec = self.complete_step()
+                self.pending_courant = (_float(m.group(1)), _float(m.group(2)))
+                return rec
+        if c0 == "d" and stripped.startswith("deltaT"):
+            m = _DELTAT.match(stripped)
+            if m:
+                self._pending_dt = _float(m.group(1))
+                return None
+        if c0 == "T" and stripped.startswith("Time = "):
+            m = _TIME.match(stripped)
+            if m:
+                return self._start_step(_float(m.group(1)) or 0.0)
+        if c0 == "E":
+            if stripped.startswith("ExecutionTime"):
+                m = _EXEC.match(stripped)
+                if m and cur is not None:
+                    cur.execution_time = _float(m.group(1))
+                    cur.clock_time = _float(m.group(2))
+                    s.last_phase = "step_end"
+                    return self.complete_step()
+                return None
+            if stripped == "End":
+                rec = self.complete_step() if cur is not None else None
+                s.ended = True
+                s.last_phase = "end"
+                return rec
+            if stripped.startswith("Evolving "):
+                s.last_phase = "cloud"
+                return None
+        if c0 == "F" and stripped == "Finalising parallel run":
+            s.finalised_parallel = True
+            return None
+        if c0 == "S":
+            if stripped == "Starting time loop":
+                self._in_loop = True
+                self.end_header()
+                return None
+            m = _SOLVING.match(stripped)
+            if m:
+                s.cloud_dimensions = s.cloud_dimensions or m.group(1)
+                s.last_phase = "cloud"
+                return None
+        if c0 == "P" and stripped.startswith("PIMPLE"):
+            s.last_phase = "carrier"
+            return None
+        if c0 == "t" and stripped.startswith("time step continuity"):
+            m = _CONT.match(stripped)
+            if m and cur is not None:
+                v = _float(m.group(1))
+                if v is not None and (
+                    cur.continuity_sum_local is None or not v <= cur.continuity_sum_local
+                ):
+                    cur.continuity_sum_local = v
+            return None
+
+        if cur is None or not line[:1].isspace():
+            if not line[:1].isspace():
+                self._ctx = None
+            return None
+
+        # indented lines inside a step: cloud block
+        if c0 == "-":
+            if self._ctx is None:
+                return None
+            m = _DASH.match(line)
+            if not m:
+                return None
+            kind, name = self._ctx
+            key = m.group(1).strip()
+            a, b = m.group(2), m.group(3)
+            if kind == "fate" and b is not None:
+                cur.fates.setdefault(name, {})[key] = (_int(a) or 0, _float(b) or 0.0)
+            elif kind == "injector":
+                n0, m0 = cur.injectors.get(name, (0, 0.0))
+                if key == "parcels added":
+                    cur.injectors[name] = (_int(a) or 0, m0)
+                elif key == "mass introduced":
+                    cur.injectors[name] = (n0, _float(a) or 0.0)
+            return None
+        self._ctx = None
+        if c0 == "A" and stripped.startswith("Added"):
+            m = _ADDED.match(line)
+            if m:
+                cur.parcels_added += int(m.group(1))
+                return None
+        if c0.isdigit():
+            m = _SUBCYC.match(line)
+            if m:
+                n = int(m.group(1))
+                cur.subcycles = n if cur.subcycles is None else max(cur.subcycles, n)
+            return None
+        if c0 == "I" and stripped.startswith("Injector"):
+            m = _INJECTOR.match(line)
+            if m:
+                self._ctx = ("injector", m.group(1).strip())
+                cur.injectors.setdefault(m.group(1).strip(), (0, 0.0))
+                return None
+        if c0 == "P" and stripped.startswith("Parcel fate"):
+            m = _FATE.match(line)
+            if m:
+                name = m.group(1).strip() or "patches"
+                self._ctx = ("fate", name)
+                cur.fates.setdefault(name, {})
+                return None
+        if "=" in stripped:
+            m = _CLOUDVAL.match(line)
+            if m:
+                self._cloud_value(cur, m.group(1).strip(), m.group(2).strip())
+        return None
+
+    def _cloud_value(self, cur: StepRecord, key: str, val: str) -> None:
+        if key == "Current number of parcels":
+            cur.n_parcels = _int(val)
+        elif key == "Current mass in system":
+            cur.mass_in_system = _float(val)
+            self._digits(val)
+        elif key == "|Linear momentum|":
+            cur.linear_momentum = _float(val)
+            self._digits(val)
+        elif key == "Linear kinetic energy":
+            cur.kinetic_energy = _float(val)
+            self._digits(val)
+        elif key == "Rotational kinetic energy":
+            cur.rotational_kinetic_energy = _float(val)
+        elif key == "Average particle per parcel":
+            cur.particles_per_parcel = _float(val)
+        elif key == "Min cell volume fraction":
+            cur.alpha_min = _float(val)
+        elif key == "Max cell volume fraction":
+            cur.alpha_max = _float(val)
+        elif key == "Min dense number of parcels":
+            cur.min_dense_parcels = _int(val)
+
+    def _digits(self, val: str) -> None:
+        """Track the printed precision (writePrecision; trailing zeros are not printed)."""
+        mant = val.lstrip("+-").split("e")[0].split("E")[0].replace(".", "").lstrip("0")
+        if mant.isdigit() and len(mant) > (self._s.mass_digits or 0):
+            self._s.mass_digits = len(mant)
+
+    def _start_step(self, t: float) -> StepRecord | None:
+        rec = None
+        if self.cur is not None:  # previous step had no ExecutionTime line
+            rec = self.complete_step()
+        self._in_loop = True
+        self.in_header = False
+        idx = len(self._s.records) + 1
+        cur = StepRecord(index=idx, time=t)
+        if self.pending_courant is not None:
+            cur.courant_mean, cur.courant_max = self.pending_courant
+            self.pending_courant = None
+        if self._pending_dt is not None:
+            cur.delta_t = self._pending_dt
+            self._pending_dt = None
+        elif self._s.records:
+            cur.delta_t = float(f"{t - self._s.records[-1].time:.12g}")
+        if self._pending_nan:
+            cur.has_nan = True
+            self._pending_nan = False
+        self.cur = cur
+        self._ctx = None
+        self._s.last_phase = "step_start"
+        return rec
+
+    def complete_step(self) -> StepRecord | None:
+        cur = self.cur
+        if cur is None:
+            return None
+        if cur.injectors:
+            cur.parcels_injected_total = sum(v[0] for v in cur.injectors.values())
+            cur.mass_injected_total = sum(v[1] for v in cur.injectors.values())
+        self._s.records.append(cur)
+        self.cur = None
+        self._ctx = None
+        return cur
