@@ -1,0 +1,148 @@
+"""Rules on the particle cloud: collisions too stiff for the time step, mass not accounted for
+(in the log or in the written cloud), a packing above close packing.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .diagnosis import Diagnosis
+from .evidence import _escaped_mass, _fmt
+from .facts import Facts
+from .hints import _packing_hint, _subcycle_hint
+
+
+def stiff_collisions(f: Facts) -> Diagnosis | None:
+    """The runner stopped it: collision sub-cycles per step passed ``subcycles_stop``."""
+    s, ctx, ev = f.s, f.ctx, f.ev
+    if f.stopped != "subcycles":
+        return None
+    n = s.subcycles_max
+    limit = f.subcycles_stop or int(ctx.get("subcycles_limit", 100))
+    msg = (
+        f"collisions too stiff: {n} move-collide sub-cycles per time step at {f.t_str}"
+        f" (lptfoam stops above {limit})"
+    )
+    cause = (
+        "the soft-sphere contact time (which shrinks as youngsModulus^-0.4) is far shorter"
+        f" than delta_t, so every time step is split into {n} collision sub-steps"
+    )
+    rate = ev.get("sim_seconds_per_wall_second")
+    if rate and f.end_time and s.last_time is not None:
+        need = (f.end_time - s.last_time) / rate
+        ev["wall_time_needed"] = need
+        cause += f" (~{_fmt(need)} s of wall time to endTime at this rate)"
+    hint = _subcycle_hint(s, {**ctx, "subcycles_limit": 0}) or (
+        "lower youngsModulus (soft-sphere practice: 1e6-1e8 Pa) or delta_t"
+    )
+    return f.out("stiff_collisions", msg, cause, hint)
+
+
+def mass_balance(f: Facts) -> Diagnosis | None:
+    """In system + escaped against the expected mass (its numbers go to the evidence)."""
+    s, last, expected_mass = f.s, f.s.last, f.expected_mass
+    if expected_mass is None or last is None or last.mass_in_system is None:
+        return None
+    escaped = _escaped_mass(last)
+    accounted = last.mass_in_system + escaped
+    digits = max(s.mass_digits or 6, 6)  # 6 = OpenFOAM's default writePrecision
+    rtol = max(f.mass_rtol, 10.0 ** -(digits - 1))
+    rel = (accounted - expected_mass) / expected_mass if expected_mass else math.inf
+    f.ev.update(
+        {
+            "expected_mass": expected_mass,
+            "accounted_mass": accounted,
+            "mass_rel_error": rel,
+            "mass_rtol": rtol,
+        }
+    )
+    if abs(rel) <= rtol:
+        return None
+    word = "lost" if rel < 0 else "gained"
+    inj = last.mass_injected_total
+    msg = (
+        f"mass {word}: in system {_fmt(last.mass_in_system)} + escaped"
+        f" {_fmt(escaped)} = {_fmt(accounted)} kg vs expected"
+        f" {_fmt(expected_mass)} kg (relative {rel:+.2e})"
+    )
+    if inj is not None and abs(inj - expected_mass) > rtol * abs(expected_mass):
+        cause = (
+            f"the injectors introduced {_fmt(inj)} kg, not the expected amount (injection"
+            " not finished by endTime, or inconsistent massTotal/nParticle/flow rate)"
+        )
+        sug = "check SOI/duration/massTotal of the injection models against endTime"
+    else:
+        cause = (
+            "parcels left the system without a recorded escape (lost in tracking,"
+            " removed at processor or non-interaction patches)"
+        )
+        sug = (
+            "give every open patch an explicit escape/stick entry in"
+            " localInteractionCoeffs and check the log for lost-particle warnings"
+        )
+    return f.out("mass_loss", msg, cause, sug)
+
+
+def written_mass(f: Facts) -> Diagnosis | None:
+    """The written cloud's mass against the log's mass in system at that time."""
+    wr = f.wr
+    cm, lm = wr.get("cloud_mass"), wr.get("log_mass")
+    if cm is None or lm is None or lm <= 0:
+        return None
+    rel = (cm - lm) / lm
+    f.ev.update({"written_cloud_mass": cm, "log_mass_at_write": lm, "written_mass_rel": rel})
+    if abs(rel) <= max(1e-4, 10.0 ** -((f.s.mass_digits or 6) - 1)):
+        return None
+    return f.out(
+        "mass_loss",
+        f"the cloud written at t = {wr.get('time')} holds {_fmt(cm)} kg of particles,"
+        f" the solver reported {_fmt(lm)} kg in the system (relative {rel:+.2e})",
+        "parcels were lost or duplicated between the solver and the written files"
+        " (an incomplete write, or reconstructPar of a decomposed cloud)",
+        "rerun the step that wrote the files (reconstructPar -time T); check"
+        " processor*/T/lagrangian",
+    )
+
+
+def over_packed(f: Facts) -> Diagnosis | None:
+    """A failure when the run ends above the packing limit and the packing was not being
+    relieved; an initial fill whose random parcels exceed alphaPacked in a few cells and that
+    the packing model brings down, or a transient peak, only gets a note."""
+    s, ev, alpha_packed = f.s, f.ev, f.alpha_packed
+    series = [
+        r.alpha_max for r in s.records if r.alpha_max is not None and math.isfinite(r.alpha_max)
+    ]
+    a_max, a_src = s.alpha_max, "max cell volume fraction"
+    if alpha_packed is None or a_max is None or not series:
+        return None
+    ev["alpha_packed"] = alpha_packed
+    ev["alpha_max"] = a_max
+    ev["alpha_max_first"], ev["alpha_max_last"] = series[0], series[-1]
+    margin = f.packing_margin
+    limit = alpha_packed + margin
+    first, last = series[0], series[-1]
+    if last > limit and (last >= first or first <= limit):
+        hint = _packing_hint(s, f.ctx, alpha_packed) or (
+            f"{a_src} {_fmt(a_max)} exceeds alphaPacked {_fmt(alpha_packed)}: use MPPICFoam"
+            " with a packing model, or smaller delta_t"
+        )
+        return f.out(
+            "over_packed",
+            f"{a_src} {_fmt(last)} at the end (peak {_fmt(a_max)}) exceeds alphaPacked"
+            f" {_fmt(alpha_packed)} (margin {_fmt(margin)})",
+            "the particle stress model does not keep the packing below close packing"
+            if f.ctx.get("packing_model") != "none"
+            else "no packing model: nothing keeps the parcels from piling up",
+            hint,
+            severity="warning",
+        )
+    if a_max > limit:
+        f.notes.append(
+            f"{a_src} reached {_fmt(a_max)} > alphaPacked {_fmt(alpha_packed)} + "
+            f"{_fmt(margin)} ({_fmt(first)} at the first step, {_fmt(last)} at the"
+            " last): being relieved by the packing model"
+            if last < first
+            else f"{a_src} peaked at {_fmt(a_max)} > alphaPacked {_fmt(alpha_packed)} and"
+            f" ended at {_fmt(last)}"
+        )
+    return None
