@@ -287,7 +287,7 @@ def export(target: str, out: str | None) -> None:
     """Write every case (parameters, status, metrics, error, times) as CSV."""
     import io
 
-    from lptfoam.sweep.analysis import write_csv
+    from lptfoam.sweep.table import write_csv
 
     sd = _sweep_dir(target)
     spec, a, _ = _analysed(sd, None)
@@ -318,8 +318,9 @@ def export(target: str, out: str | None) -> None:
 )
 def report(target: str, tolerance: float | None, out: str | None) -> None:
     """Error against cost for every case, the Pareto front, the cheapest setting in tolerance."""
-    from lptfoam.sweep.analysis import columns, render_report
     from lptfoam.sweep.cases import short
+    from lptfoam.sweep.report import render_report
+    from lptfoam.sweep.table import columns
 
     sd = _sweep_dir(target)
     spec, a, counts = _analysed(sd, tolerance)

@@ -7,9 +7,10 @@ import sqlite3
 
 import pytest
 
-from lptfoam.sweep.analysis import analyse, select_reference_case, write_csv
+from lptfoam.sweep.analysis import analyse, select_reference_case
 from lptfoam.sweep.cases import CaseSpec
 from lptfoam.sweep.store import Store
+from lptfoam.sweep.table import write_csv
 
 
 def _rec(cid, status, started, updated, **kw):
@@ -137,7 +138,7 @@ def test_csv_export_has_params_metrics_and_errors(tmp_path):
 
 def test_case_line_and_report_show_a_doubted_kind():
     """An under-resolved run is kept as a result (status ok) but its kind stays visible."""
-    from lptfoam.sweep.analysis import _kind_note
+    from lptfoam.sweep.report import _kind_note
     from lptfoam.sweep.view import case_line
 
     msg = "each time step is 38.9 particle response times"
