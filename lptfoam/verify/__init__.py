@@ -4,7 +4,8 @@
 section 3),
 :mod:`~lptfoam.verify.compare` (the advisor's plan against an everything-on plan),
 :mod:`~lptfoam.verify.core` (rows, convergence studies, case set-up, log reading),
-:mod:`~lptfoam.verify.report` (table, plots, docs/verification.md) and
+:mod:`~lptfoam.verify.report` (table, docs/verification.md),
+:mod:`~lptfoam.verify.plots` (the plots), :mod:`~lptfoam.verify.record` (verification.json) and
 :mod:`~lptfoam.verify.cli` (the click command).
 """
 

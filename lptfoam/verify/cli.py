@@ -80,7 +80,8 @@ def verify(quick: bool, cases: tuple[str, ...], out: Path | None, jobs: int) -> 
     """
     from rich.console import Console
 
-    from lptfoam.verify.report import meta_info, print_table, write_markdown, write_results
+    from lptfoam.verify.record import meta_info, write_results
+    from lptfoam.verify.report import print_table, write_markdown
 
     console = Console()
     names = selected(quick, cases)

@@ -12,13 +12,8 @@ from lptfoam.physics import drag as dl
 from lptfoam.verify import cases
 from lptfoam.verify.cli import ALL_NAMES, selected, verify
 from lptfoam.verify.core import Outcome, Row, Study, plan_scene, single_parcel_fill
-from lptfoam.verify.report import (
-    load_results,
-    markdown_table,
-    studies_table,
-    write_markdown,
-    write_results,
-)
+from lptfoam.verify.record import load_results, write_results
+from lptfoam.verify.report import markdown_table, studies_table, write_markdown
 
 
 def test_row_error_and_pass():
