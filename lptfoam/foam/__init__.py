@@ -4,9 +4,10 @@ Everything that reads or writes files on disk in OpenFOAM's formats (and lptfoam
 beside them) lives here. This package imports nothing else from lptfoam, so every other layer
 may use it. Its modules, by concern:
 
-* reading data files: :mod:`~lptfoam.foam.stream` (paths, gzip, tokens, the header entries,
-  top-level keywords), :mod:`~lptfoam.foam.header`, :mod:`~lptfoam.foam.lists` (list prefixes,
-  binary bodies), :mod:`~lptfoam.foam.records` (``Cloud`` records),
+* reading data files: :mod:`~lptfoam.foam.stream` (paths, gzip), :mod:`~lptfoam.foam.tokens`
+  (tokens, the header entries, top-level keywords), :mod:`~lptfoam.foam.header`,
+  :mod:`~lptfoam.foam.lists` (list prefixes, binary bodies), :mod:`~lptfoam.foam.records`
+  (``Cloud`` records),
   :mod:`~lptfoam.foam.asciilist` (ASCII bodies: the parser backends
   :mod:`~lptfoam.foam.cparse` and :mod:`~lptfoam.foam.pdtable`, pieces, threads);
 * dictionaries through foamlib: :mod:`~lptfoam.foam.dictionary`; the one value formatter of

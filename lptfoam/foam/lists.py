@@ -1,6 +1,6 @@
 """OpenFOAM (v1912) lists of primitive values: the size prefix, binary bodies, ASCII bodies.
 
-:class:`FoamFileReader` (a :class:`~lptfoam.foam.stream.TokenReader`) reads list bodies straight
+:class:`FoamFileReader` (a :class:`~lptfoam.foam.tokens.TokenReader`) reads list bodies straight
 into preallocated result arrays, so peak memory stays close to the size of the arrays returned:
 ``N (``, ``N {value}`` and the binary empty ``0`` without parentheses.
 
@@ -25,7 +25,8 @@ import numpy as np
 
 from . import asciilist
 from .asciilist import MalformedList, ParseFailed, Range, map_pieces
-from .stream import _READ_BLOCK, _STREAM_ERRORS, _WS, TokenReader, _readinto_full
+from .stream import _READ_BLOCK, _STREAM_ERRORS, _readinto_full
+from .tokens import _WS, TokenReader
 
 __all__ = ["NCOMP", "FoamFileReader", "put_rows", "rows", "to_label"]
 

@@ -10,11 +10,11 @@ open descriptor, so it cannot be swapped for one between the check and the read.
 
 from __future__ import annotations
 
+import io
 import os
 import re
 import stat
 from pathlib import Path
-from typing import BinaryIO
 
 __all__ = [
     "MeshImportError",
@@ -112,7 +112,7 @@ def _refuse_special(p: Path, role: str) -> None:
         raise UnsafeFile(p, f"{kind}{target}: refused in an imported mesh; copy the real {role}")
 
 
-def open_regular(path: Path) -> BinaryIO:
+def open_regular(path: Path) -> io.BufferedReader:
     """``path`` opened for reading if it is a regular file; never follows a link, never blocks
     on a FIFO (the type is checked on the open descriptor)."""
     flags = os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0)

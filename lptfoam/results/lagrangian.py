@@ -26,7 +26,8 @@ from lptfoam.foam.asciilist import ParseFailed, _np_numbers
 from lptfoam.foam.casedir import CaseDir
 from lptfoam.foam.lists import NCOMP, FoamFileReader, to_label
 from lptfoam.foam.records import CloudReader
-from lptfoam.foam.stream import FoamReadError, read_header
+from lptfoam.foam.stream import FoamReadError
+from lptfoam.foam.tokens import read_header
 
 __all__ = [
     "RaggedField",

@@ -20,7 +20,7 @@ def _scan_written(case: Path, time_name: str, clouds: list[str]) -> dict[str, An
     """
     import numpy as np
 
-    from lptfoam.foam.stream import read_header
+    from lptfoam.foam.tokens import read_header
     from lptfoam.results.fields import read_internal_field
     from lptfoam.results.lagrangian import read_cloud
 

@@ -11,7 +11,7 @@ from foamlib import FoamFile
 
 from lptfoam.foam.casedir import latest_time, list_processor_times, list_times
 from lptfoam.foam.polymesh import read_mesh
-from lptfoam.foam.stream import read_header
+from lptfoam.foam.tokens import read_header
 from lptfoam.results import (
     RaggedField,
     list_clouds,

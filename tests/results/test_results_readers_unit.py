@@ -10,7 +10,8 @@ import pytest
 
 from lptfoam.foam import asciilist as ff
 from lptfoam.foam import cparse, pdtable
-from lptfoam.foam.stream import FoamReadError, read_header
+from lptfoam.foam.stream import FoamReadError
+from lptfoam.foam.tokens import read_header
 from lptfoam.results import (
     RaggedField,
     read_barycentric,
