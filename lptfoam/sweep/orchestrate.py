@@ -20,7 +20,8 @@ from typing import Any
 from lptfoam.foam.atomic import write_json_atomic
 from lptfoam.sweep.backends import BACKENDS
 from lptfoam.sweep.backends.base import Backend, RunPlan
-from lptfoam.sweep.cases import CaseSpec, build_cases, check_cases
+from lptfoam.sweep.cases import CaseSpec, build_cases
+from lptfoam.sweep.scenes import check_cases
 from lptfoam.sweep.spec import Sweep, SweepError, load_sweep
 from lptfoam.sweep.store import Store
 from lptfoam.sweep.sweepdir import SweepDir, collect, mesh_dirs, read_json
@@ -179,7 +180,7 @@ def generate(sd: SweepDir, cases: list[CaseSpec], workers: int = 1) -> dict[str,
 
     Returns ``{"written": n, "skipped": n, "failed": [(case_id, why), ...]}``.
     """
-    from lptfoam.sweep.cases import is_fresh
+    from lptfoam.sweep.generate import is_fresh
 
     with sd.store() as store:
         done = {r["case_id"] for r in store.rows() if r["status"] != "pending"}
@@ -201,7 +202,7 @@ def generate(sd: SweepDir, cases: list[CaseSpec], workers: int = 1) -> dict[str,
 
 
 def _write_chunk(args: tuple[str, list[dict[str, Any]]]) -> list[tuple[str, str]]:
-    from lptfoam.sweep.cases import GenerationError, write_variant
+    from lptfoam.sweep.generate import GenerationError, write_variant
 
     root, chunk = args
     sd = SweepDir(root)

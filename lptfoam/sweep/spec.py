@@ -3,7 +3,7 @@
 See ``docs/sweep-format.md`` for the format. :func:`load_sweep` reads the file, checks each
 table against its schema (:mod:`lptfoam.sweep.schema`), then checks the tables against each
 other (names, designs, formulas) and lists every problem with where it is; after it,
-:mod:`lptfoam.sweep.cases` builds every case of the design through
+:mod:`lptfoam.sweep.scenes` builds every case of the design through
 :func:`lptfoam.scene.parse_scene` before anything is written.
 """
 

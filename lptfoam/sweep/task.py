@@ -27,9 +27,11 @@ from typing import Any
 from lptfoam.foam.atomic import write_json_atomic
 from lptfoam.foam.casedir import CaseDir
 from lptfoam.run.diagnose import DOUBTED_KINDS
-from lptfoam.sweep.cases import CaseSpec, GenerationError, build_scene, is_fresh, write_variant
+from lptfoam.sweep.cases import CaseSpec
 from lptfoam.sweep.errors import SweepError
+from lptfoam.sweep.generate import GenerationError, is_fresh, write_variant
 from lptfoam.sweep.paths import PathError, get_path
+from lptfoam.sweep.scenes import build_scene
 from lptfoam.sweep.store import Store
 from lptfoam.sweep.sweepdir import SweepDir, mesh_dirs
 

@@ -109,7 +109,7 @@ def test_slurm_request_and_decomposition_come_from_one_number(tmp_path):
     """n_procs = 2: the sbatch request and the case's decomposeParDict agree."""
     from foamlib import FoamFile
 
-    from lptfoam.sweep.cases import write_variant
+    from lptfoam.sweep.generate import write_variant
     from lptfoam.sweep.sweepdir import SweepDir
 
     sweep = write_sweep(tmp_path / "s.toml", BODY + "\n[execution]\nn_procs = 2\n", name="np2")

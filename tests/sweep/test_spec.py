@@ -8,9 +8,11 @@ import pytest
 from sweep_helpers import BOGUS, CASES, ROOT, lptfoam_sweep, write_sweep
 
 from lptfoam.sweep import expr as E
-from lptfoam.sweep.cases import build_cases, check_cases, write_variant
+from lptfoam.sweep.cases import build_cases
 from lptfoam.sweep.design import design_points
+from lptfoam.sweep.generate import write_variant
 from lptfoam.sweep.paths import PathError, get_path, parse_path, set_path
+from lptfoam.sweep.scenes import check_cases
 from lptfoam.sweep.spec import SweepError, load_sweep
 
 
