@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import gzip
 from pathlib import Path
+from typing import Self
 
 import numpy as np
 
@@ -65,7 +66,7 @@ class TokenReader:
     def close(self) -> None:
         self._f.close()
 
-    def __enter__(self) -> TokenReader:
+    def __enter__(self) -> Self:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -22,28 +22,20 @@ from typing import TYPE_CHECKING, Any
 #: does not pull in numpy
 _WHERE = {
     "read_internal_field": "fields",
-    "RaggedField": "lagrangian",
+    "RaggedField": "cloudfiles",
     "list_clouds": "lagrangian",
-    "read_barycentric": "lagrangian",
+    "read_barycentric": "cloudfiles",
     "read_cloud": "lagrangian",
     "read_cloud_decomposed": "lagrangian",
-    "read_cloud_field": "lagrangian",
+    "read_cloud_field": "cloudfiles",
     "read_cloud_properties": "lagrangian",
-    "read_positions": "lagrangian",
+    "read_positions": "cloudfiles",
 }
 
 if TYPE_CHECKING:  # for type checkers and IDEs: the eager imports
+    from .cloudfiles import RaggedField, read_barycentric, read_cloud_field, read_positions
     from .fields import read_internal_field
-    from .lagrangian import (
-        RaggedField,
-        list_clouds,
-        read_barycentric,
-        read_cloud,
-        read_cloud_decomposed,
-        read_cloud_field,
-        read_cloud_properties,
-        read_positions,
-    )
+    from .lagrangian import list_clouds, read_cloud, read_cloud_decomposed, read_cloud_properties
 
 
 def __getattr__(name: str) -> Any:

@@ -1,39 +1,32 @@
-"""Lagrangian cloud files written by OpenFOAM v1912 (MPPICFoam, DPMFoam, ...).
+"""The Lagrangian clouds of a time directory written by OpenFOAM v1912 (MPPICFoam, DPMFoam, ...).
 
-A time directory ``<t>/lagrangian/<cloud>/`` holds one file per parcel property:
-
-* ``scalarField`` / ``vectorField`` / ``labelField`` (``d``, ``U``, ``origId`` ...) ->
-  :func:`read_cloud_field` gives ``(N,)`` / ``(N, 3)`` float64 or ``(N,)`` int32;
-* ``positions`` (``Cloud<...>``, Cartesian ``(x y z) celli``) -> :func:`read_positions`;
-* ``coordinates`` (barycentric ``(a b c d) celli tetFacei tetPti``) -> :func:`read_barycentric`;
-* DPMFoam collision records ``collisionRecords*`` (``labelFieldField``/``vectorFieldField`` in
-  ASCII, ``...CompactField`` in binary) -> :class:`RaggedField` (offsets + flat values).
-
-:func:`read_cloud` reads a whole cloud into a dict; for a decomposed case it concatenates the
-``processor<N>`` pieces (:func:`read_cloud_decomposed`).
+A time directory ``<t>/lagrangian/<cloud>/`` holds one file per parcel property, each read by
+:mod:`.cloudfiles`.  :func:`read_cloud` reads a whole cloud into a dict; for a decomposed case
+it concatenates the ``processor<N>`` pieces (:func:`read_cloud_decomposed`).
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from lptfoam.foam.asciilist import ParseFailed, _np_numbers
 from lptfoam.foam.casedir import CaseDir
-from lptfoam.foam.lists import NCOMP, FoamFileReader, to_label
-from lptfoam.foam.records import CloudReader
+from lptfoam.foam.lists import FoamFileReader
 from lptfoam.foam.stream import FoamReadError
 from lptfoam.foam.tokens import read_header
+from lptfoam.results.cloudfiles import (
+    RaggedField,
+    _classify,
+    read_barycentric,
+    read_cloud_field,
+    read_positions,
+)
 
 __all__ = [
-    "RaggedField",
-    "read_cloud_field",
-    "read_positions",
-    "read_barycentric",
     "list_clouds",
     "list_cloud_fields",
     "read_cloud",
@@ -45,214 +38,8 @@ __all__ = [
 #: files of a cloud directory that are not per-parcel property fields
 CLOUD_FILES = ("positions", "coordinates")
 
-_TYPES = "label|scalar|vector|sphericalTensor|symmTensor|tensor"
-_FLAT_RE = re.compile(rf"^({_TYPES})(?:Field|List)$")
-_NESTED_RE = re.compile(rf"^({_TYPES})(?:Field|List)(Compact)?(?:Field|List)$")
-_INNER_RE = re.compile(
-    rb"\s*(\d+)\s*(?:\(((?:[^()]|\([^()]*\))*)\)|\{([^{}]*)\})",
-)
-
-
-@dataclass(frozen=True)
-class RaggedField:
-    """A variable-length list per parcel: parcel ``i`` owns ``values[offsets[i]:offsets[i+1]]``.
-
-    (DPMFoam's ``collisionRecords*`` files.)
-    """
-
-    offsets: np.ndarray  #: (N+1,) int64, offsets[0] == 0
-    values: np.ndarray  #: (M,) or (M, ncomp)
-
-    def __len__(self) -> int:
-        return len(self.offsets) - 1
-
-    def __getitem__(self, i: int) -> np.ndarray:
-        return self.values[self.offsets[i] : self.offsets[i + 1]]
-
-    @property
-    def counts(self) -> np.ndarray:
-        return np.diff(self.offsets)
-
-    @staticmethod
-    def concatenate(parts: Sequence[RaggedField]) -> RaggedField:
-        if not parts:
-            raise ValueError("nothing to concatenate")
-        offs = [np.zeros(1, np.int64)]
-        base = 0
-        for p in parts:
-            offs.append(p.offsets[1:] + base)
-            base += p.offsets[-1]
-        return RaggedField(np.concatenate(offs), np.concatenate([p.values for p in parts]))
-
-    def take(self, order: np.ndarray) -> RaggedField:
-        """Reordered copy (parcel ``k`` of the result is parcel ``order[k]``)."""
-        counts = self.counts[order]
-        offs = np.zeros(len(order) + 1, np.int64)
-        np.cumsum(counts, out=offs[1:])
-        idx = np.repeat(self.offsets[:-1][order] - offs[:-1], counts) + np.arange(offs[-1])
-        return RaggedField(offs, self.values[idx])
-
-
-def _classify(cls: str) -> tuple[str, str]:
-    """class name -> (element type, "flat" | "nested" | "compact" | "cloud")."""
-    if cls.startswith("Cloud<"):
-        return "", "cloud"
-    m = _FLAT_RE.match(cls)
-    if m:
-        return m.group(1), "flat"
-    m = _NESTED_RE.match(cls)
-    if m:
-        return m.group(1), "compact" if m.group(2) else "nested"
-    raise ValueError(cls)
-
-
-# --------------------------------------------------------------------------------------------
-# single files
-# --------------------------------------------------------------------------------------------
-
-
-def read_cloud_field(path: str | Path) -> np.ndarray | RaggedField:
-    """One lagrangian property file (``path`` or ``path.gz``).
-
-    scalar -> float64 ``(N,)``; vector -> ``(N, 3)``; tensor types -> ``(N, ncomp)``;
-    label -> int32 ``(N,)``.  ASCII compact ``N{value}`` is expanded.  ``...FieldField`` and
-    ``...CompactField`` (collision records) give a :class:`RaggedField`.
-    """
-    with FoamFileReader(path) as r:
-        cls = r.header.class_name
-        try:
-            base, kind = _classify(cls)
-        except ValueError:
-            raise r.error(f"unsupported lagrangian field class {cls!r}") from None
-        if kind == "cloud":
-            raise r.error(
-                f"{cls} file ({r.header.object_name}): use read_positions / read_barycentric"
-            )
-        ncomp = NCOMP[base]
-        dtype = r.label_dtype if base == "label" else r.scalar_dtype
-        if kind == "flat":
-            out = r.read_flat_list(ncomp, dtype, what=r.header.object_name or "field", last=True)
-        elif kind == "compact":
-            offsets = r.read_flat_list(1, r.label_dtype, what="offsets").astype(np.int64)
-            values = r.read_flat_list(ncomp, dtype, what="values", last=True)
-            if len(offsets) == 0:
-                offsets = np.zeros(1, np.int64)
-            if (
-                offsets[0] != 0
-                or offsets[-1] != len(values)
-                or (len(offsets) > 1 and np.any(np.diff(offsets) < 0))
-            ):
-                raise r.error(
-                    f"inconsistent compact list: offsets {offsets[0]}..{offsets[-1]} for "
-                    f"{len(values)} values"
-                )
-            out = RaggedField(offsets, values)
-        else:
-            out = _read_nested(r, ncomp, dtype)
-        r.expect_end()
-        return out
-
-
-def _read_nested(r: FoamFileReader, ncomp: int, dtype: np.dtype) -> RaggedField:
-    """ASCII ``N( n(...) n{v} ... )`` list of lists."""
-    if r.binary:
-        raise r.error("binary non-compact list of lists is not supported")
-    n, kind = r.read_list_prefix()
-    if kind != "(":
-        raise r.error("expected '(' opening a list of lists")
-    body = r._balanced_rest()
-    is_label = np.dtype(dtype).kind in "iu"
-    pdt = np.int64 if is_label else np.float64
-    counts = []
-    chunks = []
-    pos = 0
-    end = len(body)
-    m_ = _INNER_RE.match
-    while True:
-        m = m_(body, pos)
-        if m is None:
-            if body[pos:].strip():
-                raise r.error(f"malformed list of lists near {body[pos : pos + 30]!r}")
-            break
-        pos = m.end()
-        k = int(m.group(1))
-        counts.append(k)
-        inner = m.group(2)
-        try:
-            if inner is not None:
-                v = _np_numbers(inner, pdt) if k else np.empty(0, pdt)
-                if v.size != k * ncomp:
-                    raise r.error(f"inner list declares {k} elements, has {v.size / ncomp:g}")
-            else:
-                one = _np_numbers(m.group(3), pdt)
-                if one.size != ncomp:
-                    raise r.error(f"bad uniform inner value {m.group(3)!r}")
-                v = np.tile(one, k)
-        except ParseFailed as e:
-            raise r.error(f"malformed number in list of lists: {e}") from None
-        chunks.append(v)
-        if pos >= end:
-            break
-    if n is not None and len(counts) != n:
-        raise r.error(f"list of lists declares {n} entries, found {len(counts)}")
-    offsets = np.zeros(len(counts) + 1, np.int64)
-    np.cumsum(np.asarray(counts, np.int64), out=offsets[1:])
-    values = np.concatenate(chunks) if chunks else np.empty(0, pdt)
-    if is_label:
-        values = to_label(values, r.label_dtype)
-    if ncomp > 1:
-        values = values.reshape(-1, ncomp)
-    return RaggedField(offsets, values)
-
-
-def _read_cloud_records(path, object_name: str, nscalar: int, nlabel: int):
-    with CloudReader(path) as r:
-        cls = r.header.class_name
-        if not cls.startswith("Cloud<"):
-            raise r.error(f"class {cls!r} is not a Cloud position file")
-        obj = r.header.object_name
-        if obj and obj != object_name:
-            raise r.error(f"object is {obj!r}, expected {object_name!r}")
-        n, kind = r.read_list_prefix()
-        if kind == "empty":
-            s = np.empty((0, nscalar))
-            lab = np.empty((0, nlabel), r.label_dtype.newbyteorder("="))
-        elif kind != "(":
-            raise r.error(f"expected '(' after the parcel count {n}")
-        elif r.binary:
-            s, lab = r.read_binary_records(n, nscalar, nlabel)
-        else:
-            s, lab = r.read_ascii_records(n, nscalar, nlabel)
-        r.expect_end()
-        return s, lab
-
-
-def read_positions(path: str | Path, contiguous: bool = False) -> tuple[np.ndarray, np.ndarray]:
-    """``positions`` file -> ``(xyz (N, 3) float64, cell (N,) int32)``.
-
-    Binary files give strided views into the record buffer (fast, 1.1x the memory of the
-    arrays); ``contiguous=True`` returns C-contiguous copies instead.
-    """
-    s, lab = _read_cloud_records(path, "positions", 3, 1)
-    out = s, lab[:, 0]
-    return tuple(np.ascontiguousarray(a) for a in out) if contiguous else out
-
-
-def read_barycentric(
-    path: str | Path, contiguous: bool = False
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """``coordinates`` file -> ``(coords (N, 4), cell (N,), tetFace (N,), tetPt (N,))``.
-
-    Views for binary files, as in :func:`read_positions`.
-    """
-    s, lab = _read_cloud_records(path, "coordinates", 4, 3)
-    out = s, lab[:, 0], lab[:, 1], lab[:, 2]
-    return tuple(np.ascontiguousarray(a) for a in out) if contiguous else out
-
-
-# --------------------------------------------------------------------------------------------
-# directories
-# --------------------------------------------------------------------------------------------
+#: a cloud read into memory: per-parcel arrays (and collision records) by name
+CloudData = dict[str, np.ndarray | RaggedField]
 
 
 def _strip_gz(name: str) -> str:
@@ -281,7 +68,7 @@ def _is_ragged(path: Path) -> bool:
     return kind in ("nested", "compact")
 
 
-def _read_cloud_dir(cdir: Path, fields: Iterable[str] | None) -> dict[str, object]:
+def _read_cloud_dir(cdir: Path, fields: Iterable[str] | None) -> CloudData:
     available = list_cloud_fields(cdir)
     if fields is None:
         want = [f for f in available if f not in CLOUD_FILES and not _is_ragged(cdir / f)]
@@ -301,15 +88,17 @@ def _read_cloud_dir(cdir: Path, fields: Iterable[str] | None) -> dict[str, objec
             raise FileNotFoundError(
                 f"{cdir}: no {', '.join(missing)} (available: {', '.join(available)})"
             )
-    out: dict[str, object] = {}
+    out: CloudData = {}
+    pos_cell: np.ndarray | None = None
     if with_pos:
-        out["positions"], out["cell"] = read_positions(cdir / "positions")
+        out["positions"], pos_cell = read_positions(cdir / "positions")
+        out["cell"] = pos_cell
     if with_bary:
         c, cell, tf, tp = read_barycentric(cdir / "coordinates")
         out["coordinates"] = c
-        if "cell" not in out:
+        if pos_cell is None:
             out["cell"] = cell
-        elif not np.array_equal(out["cell"], cell):
+        elif not np.array_equal(pos_cell, cell):
             raise FoamReadError(cdir, "positions and coordinates disagree on the cells")
         out["tetFace"], out["tetPt"] = tf, tp
     for f in want:
@@ -329,7 +118,7 @@ def read_cloud(
     cloud: str = "kinematicCloud",
     fields: Iterable[str] | None = None,
     decomposed: bool | None = None,
-) -> dict[str, object]:
+) -> CloudData:
     """Read a cloud of one time directory into ``{name: array}``.
 
     * ``fields=None``: every per-parcel field file plus ``"positions"`` (N, 3) and ``"cell"`` (N,)
@@ -360,7 +149,7 @@ def read_cloud_decomposed(
     time_name: str,
     cloud: str = "kinematicCloud",
     fields: Iterable[str] | None = None,
-) -> dict[str, object]:
+) -> CloudData:
     """Concatenate ``processor<N>/<time_name>/lagrangian/<cloud>`` over all processors.
 
     Processors without a cloud directory at that time (no parcels) contribute nothing; a
@@ -387,9 +176,10 @@ def read_cloud_decomposed(
         pieces.append(d)
     if not pieces:
         raise FileNotFoundError(f"no cloud {cloud!r} at time {time_name} in any processor")
-    out: dict[str, object] = {}
-    for k in names:
-        vals = [d[k] for d in pieces]
+    out: CloudData = {}
+    for k in pieces[0]:  # the names of every piece (checked above)
+        # Any: a hostile processor file of this name may be of another class than the first
+        vals: list[Any] = [d[k] for d in pieces]
         if isinstance(vals[0], RaggedField):
             out[k] = RaggedField.concatenate(vals)
         else:

@@ -22,7 +22,7 @@ from foamlib import FoamFile
 
 from lptfoam.foam.barycentric import BarycentricError, Coupling, TetDecomposition
 from lptfoam.foam.polymesh import read_mesh
-from lptfoam.results.lagrangian import read_barycentric, read_positions
+from lptfoam.results.cloudfiles import read_barycentric, read_positions
 
 TIMES = ("0.002", "0.004")
 CLOUD = Path("lagrangian/kinematicCloud")
