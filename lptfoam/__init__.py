@@ -1,3 +1,121 @@
-"""lptfoam: a particle-laden flow scene -> a real OpenFOAM Lagrangian case -> run -> report."""
+"""lptfoam: a particle-laden flow scene -> a real OpenFOAM Lagrangian case -> run -> report.
+
+The public API (docs/python-api.md), one function per step of the pipeline::
+
+    scene = load_scene("cases/settling-column.toml")   # Scene (or parse_scene(mapping))
+    plan = advise(scene)                       # Plan: every decision with its reason
+    case = write_case(scene, plan, "runs/x")   # Case: the OpenFOAM files and an Allrun
+    run = run_case(case.path)                  # RunResult: the real solver, diagnosed
+    results = load_results(case.path)          # Results: mesh and every written time
+    metrics = compute_metrics(results)         # the numbers of metrics.json
+    report = write_report(case.path)           # report.html and metrics.json
+
+Every name is imported on first use (PEP 562), so ``import lptfoam`` loads neither numpy nor
+pydantic, and the command line starts at once.
+"""
+
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
+
+#: public name -> the module that defines it
+_WHERE = {
+    # the pipeline
+    "load_scene": "scene.load",
+    "parse_scene": "scene.load",
+    "bundled_cases": "scene.load",
+    "advise": "advisor.advise",
+    "write_case": "case.writer",
+    "run_case": "run.runner",
+    "load_results": "results.case_results",
+    "compute_metrics": "report.metrics",
+    "write_report": "report.html",
+    "export_case": "report.export",
+    # what flows through it
+    "Scene": "scene.schema",
+    "Plan": "advisor.plan",
+    "Case": "case.writer",
+    "RunResult": "run.record",
+    "Results": "results.case_results",
+    "CaseDir": "foam.casedir",
+    # the installation and the files around a case
+    "SOLVERS": "run.openfoam",
+    "find_openfoam": "run.openfoam",
+    "check_supported": "run.openfoam",
+    "ascii_backend_status": "foam.asciilist",
+    "read_control": "foam.dictionary",
+    # what goes wrong, by type
+    "SceneError": "scene.errors",
+    "CaseExistsError": "case.writer",
+    "CaseHasResults": "run.errors",
+    "RunRefused": "run.errors",
+    "OpenFOAMNotFound": "run.openfoam",
+    "WriteFailed": "foam.atomic",
+    "ExportError": "report.export",
+}
+
+if TYPE_CHECKING:  # for type checkers and IDEs: the eager imports
+    from .advisor.advise import advise
+    from .advisor.plan import Plan
+    from .case.writer import Case, CaseExistsError, write_case
+    from .foam.asciilist import ascii_backend_status
+    from .foam.atomic import WriteFailed
+    from .foam.casedir import CaseDir
+    from .foam.dictionary import read_control
+    from .report.export import ExportError, export_case
+    from .report.html import write_report
+    from .report.metrics import compute_metrics
+    from .results.case_results import Results, load_results
+    from .run.errors import CaseHasResults, RunRefused
+    from .run.openfoam import SOLVERS, OpenFOAMNotFound, check_supported, find_openfoam
+    from .run.record import RunResult
+    from .run.runner import run_case
+    from .scene.errors import SceneError
+    from .scene.load import bundled_cases, load_scene, parse_scene
+    from .scene.schema import Scene
+
+
+def __getattr__(name: str) -> Any:
+    if name in _WHERE:
+        value = getattr(import_module(f".{_WHERE[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_WHERE))
+
+
+__all__ = [
+    "SOLVERS",
+    "Case",
+    "CaseDir",
+    "CaseExistsError",
+    "CaseHasResults",
+    "ExportError",
+    "OpenFOAMNotFound",
+    "Plan",
+    "Results",
+    "RunRefused",
+    "RunResult",
+    "Scene",
+    "SceneError",
+    "WriteFailed",
+    "__version__",
+    "advise",
+    "ascii_backend_status",
+    "bundled_cases",
+    "check_supported",
+    "compute_metrics",
+    "export_case",
+    "find_openfoam",
+    "load_results",
+    "load_scene",
+    "parse_scene",
+    "read_control",
+    "run_case",
+    "write_case",
+    "write_report",
+]

@@ -26,7 +26,7 @@ def _console() -> Any:
 
 
 def _load_scene_or_exit(path: str) -> Any:
-    from lptfoam.scene import SceneError, load_scene
+    from lptfoam import SceneError, load_scene
 
     try:
         return load_scene(path)
@@ -36,7 +36,7 @@ def _load_scene_or_exit(path: str) -> Any:
 
 
 def _advise_or_exit(scene: Any) -> Any:
-    from lptfoam.advisor.advise import advise
+    from lptfoam import advise
 
     try:
         return advise(scene)
@@ -90,7 +90,7 @@ def check() -> None:
     """Is OpenFOAM there, which version, which solvers (and how to install it if not)."""
     from rich.markup import escape
 
-    from lptfoam.run.openfoam import SOLVERS, OpenFOAMNotFound, check_supported, find_openfoam
+    from lptfoam import SOLVERS, OpenFOAMNotFound, check_supported, find_openfoam
 
     console = _console()
     try:
@@ -116,15 +116,14 @@ def check() -> None:
 def _print_ascii_backend(console: Any) -> None:
     from rich.markup import escape
 
-    from lptfoam.foam import cparse
-    from lptfoam.foam.asciilist import ascii_backend
+    from lptfoam import ascii_backend_status
 
-    name = ascii_backend()
+    name, note = ascii_backend_status()
     if name == "c":
-        console.print(f"ASCII reader: compiled parser ({escape(cparse.library_path().name)})")
+        console.print(f"ASCII reader: compiled parser ({escape(note)})")
     else:
         console.print(
-            f"ASCII reader: {name} [yellow](compiled parser {escape(cparse.why_unavailable())}; "
+            f"ASCII reader: {name} [yellow](compiled parser {escape(note)}; "
             "ASCII files read ~2x slower)[/yellow]"
         )
 
@@ -174,7 +173,7 @@ def _print_plan(plan: Any, title: str) -> None:
 
 
 def _generate(scene_path: str, out: str, force: bool, n_procs: int = 1) -> Any:
-    from lptfoam.case.writer import CaseExistsError, write_case
+    from lptfoam import CaseExistsError, write_case
 
     sc = _load_scene_or_exit(scene_path)
     plan = _advise_or_exit(sc)
@@ -273,13 +272,13 @@ def run(target: str, out: str | None, force: bool, timeout: float | None,
             console.print(f"  suggestion: {escape(d.suggestion)}")
     for note in d.notes:
         console.print(f"  note: {escape(note)}")
-    from lptfoam.foam.casedir import CaseDir
+    from lptfoam import CaseDir
 
     where = escape(str(case_dir))
     console.print(f"logs: {where}/log.*  run record: {escape(str(CaseDir(case_dir).run_file))}")
     if not no_report:
         try:
-            from lptfoam.report.html import write_report
+            from lptfoam import write_report
 
             report = write_report(case_dir)
             console.print(f"report: {escape(str(report))}")
@@ -305,9 +304,7 @@ def _run_with_progress(case_dir: Path, timeout: float | None, stall_timeout: flo
     from rich.markup import escape
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from lptfoam.foam.dictionary import read_control
-    from lptfoam.run.openfoam import OpenFOAMNotFound
-    from lptfoam.run.runner import CaseHasResults, RunRefused, run_case
+    from lptfoam import CaseHasResults, OpenFOAMNotFound, RunRefused, read_control, run_case
 
     try:
         control = read_control(case_dir)
@@ -400,8 +397,7 @@ def _run_with_progress(case_dir: Path, timeout: float | None, stall_timeout: flo
 @click.option("--no-pyvista", is_flag=True, help="Draw the 3-D pictures with matplotlib only.")
 def report(case: str, out: str | None, times: str | None, no_pyvista: bool) -> None:
     """Write report.html and metrics.json for CASE (any case with a kinematic cloud)."""
-    from lptfoam.foam.atomic import WriteFailed
-    from lptfoam.report.html import write_report
+    from lptfoam import WriteFailed, write_report
 
     try:
         picks = [float(t) for t in times.split(",")] if times else None
@@ -426,7 +422,7 @@ def report(case: str, out: str | None, times: str | None, no_pyvista: bool) -> N
 @click.option("--latest", is_flag=True, help="Only the latest time.")
 def export(case: str, vtk: bool, latest: bool) -> None:
     """ParaView-ready output of CASE: a .foam opener and VTK (clouds included)."""
-    from lptfoam.report.export import ExportError, export_case
+    from lptfoam import ExportError, export_case
 
     try:
         out = export_case(case, vtk=vtk, latest=latest)

@@ -34,6 +34,7 @@ __all__ = [
     "ParseFailed",
     "Range",
     "ascii_backend",
+    "ascii_backend_status",
     "map_pieces",
     "parse_flat_piece",
     "parse_record_piece",
@@ -84,6 +85,13 @@ def ascii_backend() -> str:
     if _use_c():
         return "c"
     return "pandas" if _pandas() is not None else "numpy"
+
+
+def ascii_backend_status() -> tuple[str, str]:
+    """:func:`ascii_backend` and a note for ``lptfoam check``: the compiled parser's file name
+    when it is in use, else why it is not ("" when it was merely set aside)."""
+    name = ascii_backend()
+    return name, cparse.library_path().name if name == "c" else cparse.why_unavailable()
 
 
 def use_ascii_backend(name: str | None) -> None:
