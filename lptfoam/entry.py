@@ -70,8 +70,8 @@ def handle(exc: Exception, folder: str | None = None) -> int:
     """Print ``exc`` as one line (an unexpected one: with the file holding its traceback) and
     return the exit code."""
     if isinstance(exc, OSError) and not isinstance(exc, WriteFailed):
-        where = Path(exc.filename).parent if isinstance(exc.filename, str) else Path.cwd()
-        exc = classify(exc, where)
+        at = Path(exc.filename).parent if isinstance(exc.filename, str) else Path.cwd()
+        exc = classify(exc, at)
     if isinstance(exc, WriteFailed):
         click.echo(str(exc), err=True)
         return EXIT_FAILED

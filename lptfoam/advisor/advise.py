@@ -46,10 +46,7 @@ def _choose_p_solid(scene: Scene, plan: Plan) -> None:
     height = sum(abs(e * c) for e, c in zip(ext, f.gravity, strict=True)) / g if g > 0 else 0.0
     sigma = abs(p.density - f.density) * g * plan.q("mean_volume_fraction") * height
     p_solid = max(P_SOLID_REF, P_SOLID_REF * sigma / BED_STRESS_REF)
-    user = None
-    stress = scene.model.particle_stress
-    if stress is not None and getattr(stress, "p_solid", None) is not None:
-        user = stress.p_solid
+    user = getattr(scene.model.particle_stress, "p_solid", None)  # HarrisCrighton's only
     plan.choose("p_solid", float(f"{p_solid:.3g}"), user,
             f"settled bed weight per floor area {sigma:.4g} Pa: the tutorial's {P_SOLID_REF:g} Pa "
             f"carries {BED_STRESS_REF:g} Pa; scaled with the bed, never below it",
@@ -100,7 +97,7 @@ def advise(scene: Scene) -> Plan:
         kw = {"basis": "alpha_p", "basis_value": alpha, "threshold": "1e-6 .. 1e-3"}
     elif track.verdict == "MPPIC":
         through_flow = any(p.kind == "inlet" for p in scene.domain.patches)
-        lun = m.particle_stress is not None and m.particle_stress.type == "Lun"
+        lun = m.particle_stress is not None and m.particle_stress.of_type == "Lun"
         solver, packing = "MPPICFoam", "explicit" if through_flow or lun else "implicit"
         why = "dense: MPPIC parcels with a particle-stress (packing) model"
         kw = {"basis": "alpha_p", "basis_value": alpha, "threshold": f">= {DENSE_MIN}",

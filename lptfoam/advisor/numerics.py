@@ -14,6 +14,7 @@ from lptfoam.advisor.thresholds import (
     SRC_OF_PAIR,
 )
 from lptfoam.models import registry
+from lptfoam.models.forces import ForceModel
 from lptfoam.physics import collisions as coll
 from lptfoam.physics import numbers
 from lptfoam.scene import Scene
@@ -81,13 +82,19 @@ def _collision_parameters(scene: Scene, plan: Plan, dt: float) -> float:
     return MAX_SUBCYCLES * t_min / steps
 
 
+def _interpolates(force: str) -> tuple[str, ...]:
+    """The carrier quantities the catalogue's force ``force`` interpolates."""
+    cls = registry.get("forces", force)
+    return cls.interpolates if issubclass(cls, ForceModel) else ()
+
+
 def choose_time_step(scene: Scene, plan: Plan) -> None:
     dx, u_ref = plan.q("cell_size"), plan.q("reference_velocity")
     tau_v = plan.q("relaxation_time")
     dt_courant = PARCEL_COURANT * dx / u_ref
     limits = {"parcel Courant": dt_courant, "write interval / 5": scene.run.write_every / 5}
     # forces that evaluate the carrier acceleration DUc/Dt once per step (explicit)
-    explicit = {f for f in plan["forces"] if "DUcDt" in registry.get("forces", f).interpolates}
+    explicit = {f for f in plan["forces"] if "DUcDt" in _interpolates(f)}
     if explicit and plan["solver"] == "MPPICFoam":  # dense: the carrier feels the cloud
         limits[f"{'/'.join(sorted(explicit))} dt <= {ADDED_MASS_DT_RATIO} tau_v"] = (
             ADDED_MASS_DT_RATIO * tau_v

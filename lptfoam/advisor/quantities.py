@@ -9,6 +9,7 @@ from lptfoam.advisor.plan import Quantity
 from lptfoam.models.base import magnitude
 from lptfoam.physics import drag as drag_laws
 from lptfoam.physics import numbers
+from lptfoam.physics.numbers import FloatLike
 from lptfoam.scene import Scene
 
 
@@ -19,7 +20,7 @@ def scene_quantities(scene: Scene) -> dict[str, Quantity]:
     g = scene.gravity_magnitude
     qs: dict[str, Quantity] = {}
 
-    def note(name: str, symbol: str, value: float, unit: str = "-", source: str = "") -> None:
+    def note(name: str, symbol: str, value: FloatLike, unit: str = "-", source: str = "") -> None:
         qs[name] = Quantity(name, symbol, float(value), unit, source)
 
     alphas = [scene.injection_volume_fraction(i) for i in range(len(scene.injection))]

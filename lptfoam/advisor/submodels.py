@@ -112,7 +112,7 @@ def choose_forces(scene: Scene, plan: Plan) -> None:
                        "and virtual mass negligible")  # fmt: skip
     user_forces = None
     if scene.model.forces is not None:
-        user_forces = [f if isinstance(f, str) else f.type for f in scene.model.forces]
+        user_forces = [f if isinstance(f, str) else f.of_type for f in scene.model.forces]
     plan.choose(
         "forces",
         forces,

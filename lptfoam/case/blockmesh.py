@@ -32,6 +32,7 @@ MESH_PATCH_TYPE = {
 
 def _axis_parts(scene: Scene, axis: int) -> list[tuple[int, int, float]]:
     """Grading parts of an axis as (first cell, end cell, expansion last/first)."""
+    assert scene.domain.cells is not None  # a box domain
     n, g = scene.domain.cells[axis], scene.domain.grading[axis]
     if isinstance(g, SymmetricGrading):
         h = max(1, round(n / 2))
@@ -68,6 +69,7 @@ def block_mesh(scene: Scene, zones: list[tuple[str, Any]]) -> dict[str, Any]:
     a zone carry its name.
     """
     dom = scene.domain
+    assert dom.cells is not None and dom.size is not None  # a box domain
     edges = []  # cell-face coordinates per axis
     for ax in range(3):
         sizes = dom.cell_sizes(ax)
@@ -91,7 +93,7 @@ def block_mesh(scene: Scene, zones: list[tuple[str, Any]]) -> dict[str, Any]:
         zone_ranges.append((name, rng))
     cuts = [sorted(set(c)) for c in cuts]
     vid = {}
-    vertices = []
+    vertices: list[tuple[float, float, float]] = []
     for k in cuts[2]:
         for j in cuts[1]:
             for i in cuts[0]:
@@ -137,7 +139,7 @@ def block_mesh(scene: Scene, zones: list[tuple[str, Any]]) -> dict[str, Any]:
         "n_cells": dom.cells[0] * dom.cells[1] * dom.cells[2],
         "patches": [
             {"name": p.name, "type": MESH_PATCH_TYPE[p.kind],
-             "faces": [fv for f in p.faces for fv in faces[f]]}
+             "faces": [fv for f in p.faces or () for fv in faces[f]]}
             for p in scene.domain.patches
         ],
     }  # fmt: skip

@@ -25,7 +25,8 @@ def carrier_fields(scene: Scene, solver: str, turb: dict[str, Any]) -> list[dict
     ico = solver == ICO
     u_name = "U" if ico else f"U.{ph}"
     zero = (0.0, 0.0, 0.0)
-    u_patches, p_patches = [], []
+    u_patches: list[dict[str, Any]] = []
+    p_patches: list[dict[str, Any]] = []
     tv = _turbulence_values(scene)
     turb_patches: dict[str, list[dict[str, Any]]] = {f: [] for f in turb["fields"]}
     nut_patches: list[dict[str, Any]] = []
@@ -87,7 +88,7 @@ def carrier_fields(scene: Scene, solver: str, turb: dict[str, Any]) -> list[dict
             nut_patches.append(
                 {"name": p.name, "type": "calculated", "entries": [("value", 0, True)]}
             )
-    out = [{
+    out: list[dict[str, Any]] = [{
         "cls": "volVectorField", "object": u_name, "dimensions": (0, 1, -1, 0, 0, 0, 0),
         "internal": scene.fluid.velocity, "patches": u_patches,
     }]  # fmt: skip
@@ -113,7 +114,8 @@ def carrier_fields(scene: Scene, solver: str, turb: dict[str, Any]) -> list[dict
 
 def precursor_fields(scene: Scene) -> list[dict[str, Any]]:
     """0/U and 0/p of the single-phase simpleFoam precursor (kinematic pressure)."""
-    u_patches, p_patches = [], []
+    u_patches: list[dict[str, Any]] = []
+    p_patches: list[dict[str, Any]] = []
     zero = (0.0, 0.0, 0.0)
     for p in scene.domain.patches:
         if p.kind in ("symmetry", "empty"):

@@ -11,6 +11,7 @@ from lptfoam.models.mppic import (
     AbsoluteLimiting,
     ImplicitPacking,
     IsotropicTimeScale,
+    _Stress,
 )
 from lptfoam.scene import Scene
 from lptfoam.scene.checks import MOMENT_STOCHASTIC
@@ -27,7 +28,7 @@ def mppic_models(scene: Scene, plan: Plan, force_names: list[str]) -> dict[str, 
         params: dict[str, Any] = {}
         if name == "HarrisCrighton" and plan.get("p_solid") is not None:
             params["p_solid"] = plan["p_solid"]  # the advisor's bed-weight scaling
-        stress = registry.create("particleStress", name, **params)
+        stress = _Stress.create(name, **params)
     if packing == "implicit" and stress.of_type == "Lun":
         raise ValueError(
             "particle_stress Lun with implicit packing: OpenFOAM aborts (Lun::dTaudTheta is "

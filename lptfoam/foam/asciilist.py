@@ -23,6 +23,7 @@ from collections.abc import Callable, Iterator
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from . import cparse, pdtable
 from .pdtable import ParseFailed
@@ -114,7 +115,7 @@ _EXACT_FLOAT_INT = 2.0**53
 _PAREN_TO_SPACE = bytes.maketrans(b"()", b"  ")
 
 
-def _np_numbers(text: bytes | bytearray | memoryview, dtype: np.dtype) -> np.ndarray:
+def _np_numbers(text: bytes | bytearray | memoryview, dtype: npt.DTypeLike) -> np.ndarray:
     """Whitespace-separated numbers in ``text`` (parentheses count as whitespace), 1-D.
 
     Raises :class:`ParseFailed` on anything that is not a number (labels: an integer).

@@ -196,7 +196,9 @@ def _nodes(sec: _Section, path: Path) -> tuple[np.ndarray, np.ndarray]:
     return raw[:, 1:4].copy(), index
 
 
-def _elements(sec: _Section, index: np.ndarray, path: Path) -> dict:
+def _elements(
+    sec: _Section, index: np.ndarray, path: Path
+) -> dict[int, tuple[np.ndarray, np.ndarray]]:
     by_type: dict[int, tuple[list[list[int]], list[int]]] = {}
     for k, r in enumerate(sec.body[1:]):
         try:
@@ -216,8 +218,8 @@ def _elements(sec: _Section, index: np.ndarray, path: Path) -> dict:
         lst[0].append(conn)
         lst[1].append(t[3] if ntags > 0 else 0)
     elements = {}
-    for etype, (conn, phys) in by_type.items():
-        c = np.asarray(conn, np.int64)
+    for etype, (conns, phys) in by_type.items():
+        c = np.asarray(conns, np.int64)
         if c.size and (c.min() < 0 or c.max() >= len(index) or np.any(index[c] < 0)):
             raise MeshImportError(f"{path}: an element refers to an unknown node")
         elements[etype] = (index[c], np.asarray(phys, np.int64))

@@ -20,6 +20,7 @@ import os
 import re
 from collections.abc import Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING, Self
 
 import numpy as np
 
@@ -58,6 +59,10 @@ class FoamFileReader(TokenReader):
     def __init__(self, path: str | Path, *, untrusted: bool = False) -> None:
         self._list_bytes: int | None = None  # size of the ASCII list being read, if known
         super().__init__(path, untrusted=untrusted)
+
+    if TYPE_CHECKING:  # TEMPORARY: until stream.TokenReader.__enter__ is typed ``-> Self``
+
+        def __enter__(self) -> Self: ...
 
     # -- lists -------------------------------------------------------------------------------
     def check_room(self, n: int, min_bytes: int, what: str) -> None:
@@ -139,7 +144,7 @@ class FoamFileReader(TokenReader):
 
     def read_binary_into(self, out: np.ndarray, what: str = "list") -> None:
         """Fill ``out`` (C-contiguous) with the next ``out.nbytes`` raw bytes."""
-        mv = memoryview(out.reshape(-1).view(np.uint8))
+        mv = out.reshape(-1).view(np.uint8).data
         total = len(mv)
         k = min(total, len(self._buf) - self._pos)
         mv[:k] = self._buf[self._pos : self._pos + k]
@@ -196,7 +201,7 @@ class FoamFileReader(TokenReader):
             return None
         return size - k + e
 
-    def _ascii_pieces(self, last: bool = False) -> Iterator[bytes]:
+    def _ascii_pieces(self, last: bool = False) -> Iterator[bytes | Range]:
         """Pieces of an ASCII list body (cursor behind ``(``), each ending at a line break.
 
         Stops at (and consumes) the closing ``)`` -- for multi-line lists the first ``)`` that
@@ -316,7 +321,7 @@ class FoamFileReader(TokenReader):
             if out is None:
                 parts.append(np.column_stack(vals) if isinstance(vals, list) else vals)
                 continue
-            if filled + k > n:
+            if filled + k > len(out):
                 raise self.error(f"{what}: more than the declared {n} elements")
             put_rows(out, filled, vals)
             filled += k
@@ -346,6 +351,7 @@ class FoamFileReader(TokenReader):
         if kind == "empty":
             return np.empty((0, ncomp) if ncomp > 1 else 0, _native(dtype))
         if kind == "{":
+            assert n is not None  # only an ASCII "(" list comes without its size
             self.check_room(n, 0, what)
             if not uniform_ok:
                 raise self.error(f"{what}: uniform 'N{{value}}' form not allowed here")
@@ -355,6 +361,7 @@ class FoamFileReader(TokenReader):
                 return np.broadcast_to(v, (n, ncomp)).copy()
             return np.full(n, v[0], v.dtype)
         if self.binary:
+            assert n is not None  # a binary list always has its size
             return self.read_binary_array(n, ncomp, dtype, what)
         out = self.read_ascii_flat(n, ncomp, dtype, what, last)
         if not is_label:

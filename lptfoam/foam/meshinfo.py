@@ -23,6 +23,7 @@ import stat
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -41,7 +42,7 @@ TETS = {
     7: [(0, 1, 2, 4), (0, 2, 3, 4)],
 }
 #: faces of each volume element (gmsh node order), to find the boundary
-FACES = {
+FACES: dict[int, list[tuple[int, ...]]] = {
     4: [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)],
     5: [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)],
     6: [(0, 2, 1), (3, 4, 5), (0, 1, 4, 3), (1, 2, 5, 4), (2, 0, 3, 5)],
@@ -215,13 +216,13 @@ def _measure_polymesh(checked: CheckedPolyMesh, folder: Path) -> MeshInfo:
     )  # fmt: skip
 
 
-def _region_points(region: object, n: int, seed: int) -> np.ndarray:
+def _region_points(region: Any, n: int, seed: int) -> np.ndarray:
     """``n`` seeded uniform points in a fill region (Box ``min``/``max``, Cylinder ``base``/
     ``tip``/``radius``): the draws of ``lptfoam.case.positions.fill_shape(region, n, "random",
     seed=seed)``, so that the covered volume is the one the fill uses."""
     rng = np.random.default_rng(seed)
     if hasattr(region, "radius"):
-        base, tip = np.asarray(region.base, float), np.asarray(region.tip, float)
+        base, tip = np.asarray(region.base, np.float64), np.asarray(region.tip, np.float64)
         d = tip - base
         length = float(np.linalg.norm(d))
         axis = d / length
@@ -234,7 +235,7 @@ def _region_points(region: object, n: int, seed: int) -> np.ndarray:
         h = length * rng.random(n)
         return (base + h[:, None] * axis + (r * np.cos(phi))[:, None] * e1
                 + (r * np.sin(phi))[:, None] * e2)  # fmt: skip
-    lo, hi = np.asarray(region.min, float), np.asarray(region.max, float)  # type: ignore[attr-defined]
+    lo, hi = np.asarray(region.min, np.float64), np.asarray(region.max, np.float64)
     return lo + rng.random((n, 3)) * (hi - lo)
 
 

@@ -195,7 +195,7 @@ def records(
     text, parens, spaces = _blank_parens(piece)
     scal_cols = list(range(1, nscalar + 1))
     lab_cols = list(range(nscalar + 2, nscalar + 2 + nlabel))
-    opts = {
+    opts: dict[str, Any] = {
         "delimiter": " ",
         "names": list(range(nscalar + nlabel + 2)),
         "usecols": scal_cols + lab_cols,

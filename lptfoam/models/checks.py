@@ -85,9 +85,9 @@ def check_sub_model(cls: type[SubModel]) -> None:
 
 def check_template_exists(cls: type[SubModel], folders: Iterable[str | Path]) -> None:
     """The type's template is in one of the template ``folders``."""
-    folders = [Path(f) for f in folders]
-    assert any((f / cls.template()).is_file() for f in folders), (
-        f"{_name(cls)}: {cls.template()} in none of {', '.join(map(str, folders))}"
+    dirs = [Path(f) for f in folders]
+    assert any((f / cls.template()).is_file() for f in dirs), (
+        f"{_name(cls)}: {cls.template()} in none of {', '.join(map(str, dirs))}"
     )
 
 

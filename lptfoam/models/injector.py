@@ -148,9 +148,13 @@ class ByRate:
         duration: float | None
         mass_flow_rate: float | None
         particle_rate: float | None
-        velocity: Vec3
 
-        def model_copy(self, *, update: dict[str, Any]) -> Self: ...
+        @property
+        def velocity(self) -> Vec3: ...
+
+        def model_copy(
+            self, *, update: Mapping[str, Any] | None = None, deep: bool = False
+        ) -> Self: ...
 
     def completed(self, scene: Any, i: int) -> Self:
         if self.mass_flow_rate is not None:

@@ -110,7 +110,7 @@ def hard_sphere_impulse(
     e: ArrayLike,
     mu: ArrayLike = 0.0,
     zeta: ArrayLike = 0.0,
-) -> tuple[Array, Array]:
+) -> tuple[Array, NDArray[np.bool_]]:
     """Impulse J on particle 1 for a hard-sphere collision, and whether the contact slides.
 
     With m* = (1/m1 + 1/m2)^-1, v_n = v12.n > 0, v_t = v12 - v_n n (lecture, signs for
@@ -153,7 +153,7 @@ class HardSphereOutcome:
     v2: Array
     w2: Array
     impulse: Array
-    sliding: Array
+    sliding: NDArray[np.bool_]
 
 
 def _hard_sphere_update(
@@ -400,7 +400,7 @@ def tangential_contact_force(
     eta_t: ArrayLike,
     friction: ArrayLike,
     openfoam: bool = False,
-) -> tuple[Array, Array]:
+) -> tuple[Array, NDArray[np.bool_]]:
     """Soft-sphere tangential force and the sliding flag (lecture's sliding/sticking rule).
 
     Trial (sticking) force F_t = -k_t delta_t - eta_t v_t; if |F_t| > f |F_n| the contact

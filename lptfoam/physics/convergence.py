@@ -48,7 +48,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 __all__ = [
     "SAFETY_FACTOR",
@@ -230,7 +230,8 @@ def ladder_estimate(
     if not (math.isfinite(safety_factor) and safety_factor >= 1.0):
         raise ValueError(f"the safety factor must be >= 1, got {safety_factor}")
     vals, rats, failed = _usable(values, rs)
-    base = dict(values=tuple(vals), ratios=tuple(rats), levels_failed=tuple(failed))
+    base: dict[str, Any] = dict(values=tuple(vals), ratios=tuple(rats),
+                               levels_failed=tuple(failed))  # fmt: skip
     fnote = _failed_note(failed)
     if len(vals) >= 2 and all(v == vals[0] for v in vals):
         return LadderEstimate(

@@ -211,7 +211,7 @@ def _pictures(results: Any, m: dict[str, Any], times: list[float] | None,
     if not snaps or results.mesh is None:
         return []
     if times:
-        chosen = [min(snaps, key=lambda s, t=t: abs(s.time - t)) for t in times]
+        chosen = [min(snaps, key=lambda s: abs(s.time - t)) for t in times]
     else:
         chosen = [snaps[0], snaps[len(snaps) // 2], snaps[-1]]
     chosen = list({id(s): s for s in chosen}.values())
@@ -305,6 +305,6 @@ def write_report(
         scene_toml=_scene_toml(m.get("scene")),
         read_warnings=m.get("warnings", []),
     )
-    path = CaseDir(out).report_file
+    path: Path = CaseDir(out).report_file
     write_text_atomic(path, html)
     return path

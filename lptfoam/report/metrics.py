@@ -29,9 +29,10 @@ from lptfoam.results.stats import (
 
 def _read_json(path: Path) -> dict[str, Any] | None:
     try:
-        return json.loads(path.read_text())
+        data = json.loads(path.read_text())
     except (OSError, ValueError):
         return None
+    return data if isinstance(data, dict) else None  # a file lptfoam did not write
 
 
 def _gravity(case: Path) -> np.ndarray:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -87,7 +88,7 @@ def _rho0(case: Path, cloud: str) -> float | None:
         return None
 
 
-def _checked(cdir: Path, cloud: dict, rho0: float | None) -> dict[str, np.ndarray]:
+def _checked(cdir: Path, cloud: dict[str, Any], rho0: float | None) -> dict[str, np.ndarray]:
     """The cloud, with ``rho = rho0`` where a case writes no ``rho`` field; :class:`Unusable`
     where its mass cannot be known or a value is not finite."""
     if "nParticle" not in cloud:

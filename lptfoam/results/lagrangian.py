@@ -19,6 +19,7 @@ import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -129,6 +130,7 @@ def read_cloud_field(path: str | Path) -> np.ndarray | RaggedField:
             )
         ncomp = NCOMP[base]
         dtype = r.label_dtype if base == "label" else r.scalar_dtype
+        out: np.ndarray | RaggedField
         if kind == "flat":
             out = r.read_flat_list(ncomp, dtype, what=r.header.object_name or "field", last=True)
         elif kind == "compact":
@@ -219,6 +221,7 @@ def _read_cloud_records(path, object_name: str, nscalar: int, nlabel: int):
         elif kind != "(":
             raise r.error(f"expected '(' after the parcel count {n}")
         elif r.binary:
+            assert n is not None  # a binary list always has its size
             s, lab = r.read_binary_records(n, nscalar, nlabel)
         else:
             s, lab = r.read_ascii_records(n, nscalar, nlabel)
@@ -233,8 +236,9 @@ def read_positions(path: str | Path, contiguous: bool = False) -> tuple[np.ndarr
     arrays); ``contiguous=True`` returns C-contiguous copies instead.
     """
     s, lab = _read_cloud_records(path, "positions", 3, 1)
-    out = s, lab[:, 0]
-    return tuple(np.ascontiguousarray(a) for a in out) if contiguous else out
+    if contiguous:
+        return np.ascontiguousarray(s), np.ascontiguousarray(lab[:, 0])
+    return s, lab[:, 0]
 
 
 def read_barycentric(
@@ -246,7 +250,10 @@ def read_barycentric(
     """
     s, lab = _read_cloud_records(path, "coordinates", 4, 3)
     out = s, lab[:, 0], lab[:, 1], lab[:, 2]
-    return tuple(np.ascontiguousarray(a) for a in out) if contiguous else out
+    if contiguous:
+        c, cell, tf, tp = (np.ascontiguousarray(a) for a in out)
+        return c, cell, tf, tp
+    return out
 
 
 # --------------------------------------------------------------------------------------------
@@ -280,7 +287,7 @@ def _is_ragged(path: Path) -> bool:
     return kind in ("nested", "compact")
 
 
-def _read_cloud_dir(cdir: Path, fields: Iterable[str] | None) -> dict[str, object]:
+def _read_cloud_dir(cdir: Path, fields: Iterable[str] | None) -> dict[str, Any]:
     available = list_cloud_fields(cdir)
     if fields is None:
         want = [f for f in available if f not in CLOUD_FILES and not _is_ragged(cdir / f)]
@@ -300,7 +307,7 @@ def _read_cloud_dir(cdir: Path, fields: Iterable[str] | None) -> dict[str, objec
             raise FileNotFoundError(
                 f"{cdir}: no {', '.join(missing)} (available: {', '.join(available)})"
             )
-    out: dict[str, object] = {}
+    out: dict[str, Any] = {}
     if with_pos:
         out["positions"], out["cell"] = read_positions(cdir / "positions")
     if with_bary:
@@ -328,7 +335,7 @@ def read_cloud(
     cloud: str = "kinematicCloud",
     fields: Iterable[str] | None = None,
     decomposed: bool | None = None,
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """Read a cloud of one time directory into ``{name: array}``.
 
     * ``fields=None``: every per-parcel field file plus ``"positions"`` (N, 3) and ``"cell"`` (N,)
@@ -359,7 +366,7 @@ def read_cloud_decomposed(
     time_name: str,
     cloud: str = "kinematicCloud",
     fields: Iterable[str] | None = None,
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """Concatenate ``processor<N>/<time_name>/lagrangian/<cloud>`` over all processors.
 
     Processors without a cloud directory at that time (no parcels) contribute nothing; a
@@ -386,7 +393,8 @@ def read_cloud_decomposed(
         pieces.append(d)
     if not pieces:
         raise FileNotFoundError(f"no cloud {cloud!r} at time {time_name} in any processor")
-    out: dict[str, object] = {}
+    assert names is not None  # set by the first piece
+    out: dict[str, Any] = {}
     for k in names:
         vals = [d[k] for d in pieces]
         if isinstance(vals[0], RaggedField):

@@ -189,7 +189,7 @@ def segregation_index(cloud: dict[str, np.ndarray], up: np.ndarray) -> float | N
     return float((hs - hl) / hm) if hm > 0 else None
 
 
-def slip_velocity(cloud: dict[str, np.ndarray], carrier_u: np.ndarray) -> float | None:
+def slip_velocity(cloud: dict[str, np.ndarray], carrier_u: np.ndarray | None) -> float | None:
     """Mass-weighted mean |U_carrier(cell) - U_parcel| [m/s] (cell values, no interpolation)."""
     cell = cloud.get("cell")
     if cell is None or carrier_u is None or np.ndim(carrier_u) != 2 or len(cell) == 0:

@@ -66,7 +66,7 @@ def run_step(
     timeout: float | None = None,
     stall_timeout: float | None = None,
     on_line: LineCallback | None = None,
-    on_interrupt: Callable[[subprocess.Popen[str]], None] | None = None,
+    on_interrupt: Callable[[subprocess.Popen[bytes]], None] | None = None,
     watch: Callable[[], str | None] | None = None,
     poll: float = 0.2,
 ) -> StepResult:
@@ -174,7 +174,7 @@ def run_step(
     )  # fmt: skip
 
 
-def _stop(proc: subprocess.Popen[str], grace: float = 10.0) -> None:
+def _stop(proc: subprocess.Popen[bytes], grace: float = 10.0) -> None:
     """SIGTERM the process group, then SIGKILL if it does not exit within ``grace`` s."""
     try:
         os.killpg(proc.pid, signal.SIGTERM)
@@ -187,10 +187,10 @@ def _stop(proc: subprocess.Popen[str], grace: float = 10.0) -> None:
         proc.wait()
 
 
-def _graceful_stop(grace: float) -> Callable[[subprocess.Popen[str]], None]:
+def _graceful_stop(grace: float) -> Callable[[subprocess.Popen[bytes]], None]:
     """On Ctrl-C: SIGUSR1 = stopAtWriteNow (write the current time, stop); kill on a 2nd Ctrl-C."""
 
-    def stop(proc: subprocess.Popen[str]) -> None:
+    def stop(proc: subprocess.Popen[bytes]) -> None:
         try:
             proc.send_signal(STOP_SIGNAL)
             proc.wait(timeout=grace)

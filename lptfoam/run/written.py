@@ -51,8 +51,8 @@ def _scan_written(case: Path, time_name: str, clouds: list[str]) -> dict[str, An
         except Exception:
             out["unread"].append(f"lagrangian/{cloud}")
             continue
-        for key, arr in data.items():
-            a = np.asarray(arr) if not hasattr(arr, "values") else np.asarray(arr.values)
+        for key, values in data.items():
+            a = np.asarray(values) if not hasattr(values, "values") else np.asarray(values.values)
             if a.dtype.kind == "f":
                 bad = int(a.size - np.count_nonzero(np.isfinite(a)))
                 if bad:

@@ -89,7 +89,7 @@ def _check_models(scene: Scene) -> None:
     if (
         m.packing == "implicit"
         and m.particle_stress is not None
-        and (m.particle_stress.type == "Lun")
+        and (m.particle_stress.of_type == "Lun")
     ):
         raise ValueError(
             "model.particle_stress = 'Lun' with implicit packing: OpenFOAM aborts "
@@ -104,14 +104,14 @@ def _check_models(scene: Scene) -> None:
             "model.time_scale: used by damping = 'relaxation' or isotropy = 'stochastic'"
         )
     if m.forces is not None:
-        seen = [f.type for f in m.forces]
+        seen = [f.of_type for f in m.forces]
         dup = {t for t in seen if seen.count(t) > 1}
         if dup:
             raise ValueError(f"model.forces: {', '.join(sorted(dup))} listed twice")
     _check_patch_interaction(scene)
     if m.cloud_functions is not None:
         names = {p.name for p in scene.domain.patches}
-        seen = [f.type for f in m.cloud_functions]
+        seen = [f.of_type for f in m.cloud_functions]
         dup = {t for t in seen if seen.count(t) > 1}
         if dup:
             raise ValueError(f"model.cloud_functions: {', '.join(sorted(dup))} listed twice")
@@ -136,7 +136,7 @@ def _chosen(scene: Scene) -> list[tuple[str, str, str]]:
                 continue
             value = getattr(m, key)
             chosen = value if isinstance(value, list) else [] if value is None else [value]
-            out += [(key, family.name, getattr(v, "of_type", v)) for v in chosen]
+            out += [(key, family.name, str(getattr(v, "of_type", v))) for v in chosen]
     return out
 
 
@@ -151,8 +151,8 @@ def _check_patch_interaction(scene: Scene) -> None:
                 f"this domain has walls ({', '.join(walls)}): use localInteraction"
             )
     elif model == "standardWallInteraction":
-        walls = [p for p in patches if p.kind == "wall"]
-        if len({(p.particle_interaction, p.e, p.mu) for p in walls}) > 1:
+        wall_patches = [p for p in patches if p.kind == "wall"]
+        if len({(p.particle_interaction, p.e, p.mu) for p in wall_patches}) > 1:
             raise ValueError(
                 "model.patch_interaction = 'standardWallInteraction' applies one outcome, e and "
                 "mu to every wall; the wall patches differ: use localInteraction"

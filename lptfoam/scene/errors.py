@@ -144,7 +144,7 @@ def _problems(err: ValidationError) -> list[tuple[str, str]]:
         elif e["type"] == "missing":
             msg = "required field is missing"
         elif e["type"] == "string_pattern_mismatch":
-            text = PATTERN_TEXT.get(e.get("ctx", {}).get("pattern"), "a name")
+            text = PATTERN_TEXT.get(str(e.get("ctx", {}).get("pattern")), "a name")
             msg = f"must be {text} (got {e['input']!r})"
         elif (
             "input" in e

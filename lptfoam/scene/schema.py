@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal, TypeAlias
 
 from pydantic import Field, field_validator, model_validator
 
@@ -48,14 +48,33 @@ def _not_drag(cls: type[SubModel]) -> bool:
 
 
 # Every choice of a catalogue type comes from the registry, so a new type needs no edit here.
-if TYPE_CHECKING:
-    SizeDistribution = SubModel
-    Injection = InjectionModel
-    Force = ForceModel
-    ParticleStress = CorrectionLimiting = TimeScale = CloudFunction = SubModel
-    Solver = Turbulence = Drag = Collision = Packing = Dispersion = Integration = str
-    PatchInteraction = ParcelBasis = Damping = Isotropy = Averaging = InterpolationScheme = str
-    SourceTerms = WallModelName = str
+if TYPE_CHECKING:  # one alias a line: a chained assignment is a variable to a type checker
+    from lptfoam.models.distributions import _Size
+    from lptfoam.models.functions import _Function
+    from lptfoam.models.mppic import _Limiter, _Stress, _TimeScale
+
+    SizeDistribution: TypeAlias = _Size
+    Injection: TypeAlias = InjectionModel
+    Force: TypeAlias = ForceModel
+    ParticleStress: TypeAlias = _Stress
+    CorrectionLimiting: TypeAlias = _Limiter
+    TimeScale: TypeAlias = _TimeScale
+    CloudFunction: TypeAlias = _Function
+    Solver: TypeAlias = str
+    Turbulence: TypeAlias = str
+    Drag: TypeAlias = str
+    Collision: TypeAlias = str
+    Packing: TypeAlias = str
+    Dispersion: TypeAlias = str
+    Integration: TypeAlias = str
+    PatchInteraction: TypeAlias = str
+    ParcelBasis: TypeAlias = str
+    Damping: TypeAlias = str
+    Isotropy: TypeAlias = str
+    Averaging: TypeAlias = str
+    InterpolationScheme: TypeAlias = str
+    SourceTerms: TypeAlias = str
+    WallModelName: TypeAlias = str
 else:
     SizeDistribution = tagged("sizeDistribution", by_name=False)
     Injection = tagged("injection", "kind", by_name=False)
@@ -155,7 +174,7 @@ class Particles(_Strict):
         if (self.diameter is None) == (self.size_distribution is None):
             raise ValueError("give exactly one of 'diameter' or [particles.size_distribution]")
         sd = self.size_distribution
-        if sd is not None and hasattr(sd, "min") and sd.min >= sd.max:
+        if sd is not None and hasattr(sd, "min") and sd.lower() >= sd.upper():
             raise ValueError("size_distribution: 'min' must be below 'max'")
         return self
 

@@ -153,7 +153,7 @@ def _type(s: dict[str, Any]) -> str:
         return " or ".join(_type(x) for x in s["anyOf"] if x.get("type") != "null")
     if "$ref" in s:
         return "table"
-    kind = s.get("type")
+    kind = str(s.get("type"))  # "None" where a schema has no type, as the table printed it
     if s.get("format") and kind in ("string", "array"):
         return str(s["format"])
     if kind == "array":

@@ -123,7 +123,7 @@ def parse(text: str) -> ast.Expression:
 def names(text: str) -> set[str]:
     """Top-level names an expression reads (``q.response_time`` reads ``q``)."""
     tree = parse(text)
-    called = {n.func.id for n in ast.walk(tree) if isinstance(n, ast.Call)}  # type: ignore[union-attr]
+    called = {n.func.id for n in ast.walk(tree) if isinstance(n, ast.Call)}  # type: ignore[attr-defined]
     found = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)}
     return found - called - set(CONSTANTS)
 
@@ -199,7 +199,7 @@ class _Evaluation:
         if isinstance(node, ast.List | ast.Tuple):
             return [self.eval(e) for e in node.elts]
         if isinstance(node, ast.Call):
-            name = node.func.id  # type: ignore[union-attr]
+            name = node.func.id  # type: ignore[attr-defined]
             args = [self.eval(a) for a in node.args]
             if (
                 name == "round"

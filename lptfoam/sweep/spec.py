@@ -208,7 +208,8 @@ def _check(
     _check_metrics(add, f)
     _check_reference(add, f)
     targets: dict[str, str] = {str(t): "[set]" for t, _ in sets}
-    for owner in [*f.axes.values(), *f.derived.values()]:
+    owners: list[Axis | Derived] = [*f.axes.values(), *f.derived.values()]
+    for owner in owners:
         if owner.field is not None:
             prev = targets.get(str(owner.field))
             if prev is not None and prev != "[set]":

@@ -83,6 +83,7 @@ def dilute(work: Path, full: bool) -> dict[str, Any]:
     for name, (sc, pl) in {"advisor": (s1, p1), "everything on": (s2, p2)}.items():
         case = write(sc, pl, work / name.replace(" ", "-"))
         res, wall = run(case)
+        assert res.summary is not None  # a run that parsed its log
         rec = res.summary.records[-1]
         out["plans"][name] = {
             "wall_time": wall, "result": _fates(rec),
@@ -112,6 +113,7 @@ def dense(work: Path, full: bool) -> dict[str, Any]:
     s2, p2 = _everything_on(data, model, _forces(["gravity", "pressureGradient", "virtualMass"]))
     out: dict[str, Any] = {"scene": "settling-column (dense)", "plans": {}}
     size = s1.domain.size
+    assert size is not None  # a box domain
     area = size[0] * size[1]
     for name, (sc, pl) in {"advisor": (s1, p1), "everything on": (s2, p2)}.items():
         case = write(sc, pl, work / ("dense-" + name.replace(" ", "-")))

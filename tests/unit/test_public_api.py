@@ -46,7 +46,9 @@ def test_public_names_are_the_packages_own_objects():
     assert lptfoam.Plan is Plan
     assert lptfoam.RunResult is RunResult
     assert lptfoam.Results is Results
-    assert isinstance(lptfoam.advise(load_scene(lptfoam.bundled_cases() / "settling-column.toml")), Plan)
+    assert isinstance(
+        lptfoam.advise(load_scene(lptfoam.bundled_cases() / "settling-column.toml")), Plan
+    )
 
 
 def test_an_unknown_name_is_an_attribute_error():

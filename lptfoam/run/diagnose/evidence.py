@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 from ..logparse import LogSummary, StepRecord
@@ -48,7 +49,7 @@ def _signal_name(num: int) -> str:
     return _SIGNAMES.get(num, f"signal {num}")
 
 
-def _finite(vals: list[float | None]) -> list[float]:
+def _finite(vals: Sequence[float | None]) -> list[float]:
     return [v for v in vals if v is not None and math.isfinite(v)]
 
 

@@ -96,7 +96,7 @@ class _Worker:
     def answers(self) -> list[int]:
         """Exit codes of the cases this worker finished since the last call."""
         assert self.proc.stdout is not None
-        out = []
+        out: list[int] = []
         try:
             chunk = os.read(self.proc.stdout.fileno(), 65536).decode()
         except BlockingIOError:

@@ -40,7 +40,7 @@ def disp_scene(dt: float | None, n: int = DISP_N) -> dict[str, Any]:
     vf = 5e-7
     side = (n * math.pi * d**3 / 6 / vf) ** (1 / 3)
     x0 = 0.05
-    patches = [
+    patches: list[dict[str, Any]] = [
         {"name": "inlet", "faces": ["xmin"], "kind": "inlet", "velocity": [DISP_U, 0.0, 0.0]},
         {"name": "outlet", "faces": ["xmax"], "kind": "outlet"},
         {"name": "sides", "faces": ["ymin", "ymax", "zmin", "zmax"], "kind": "symmetry"},
@@ -115,6 +115,7 @@ def dispersion(work: Path, full: bool) -> Outcome:
         res, wall = run(case)
         slope, ts, msd, n = _msd_slope(case, 2.0 * t_e)
         last = list_times(case)[-1][1]
+        assert sc.domain.cells is not None  # a box domain
         k_end = read_internal_field(case / last / "k.air", n_cells=math.prod(sc.domain.cells))
         drift = float(np.max(np.abs(k_end - k)) / k)
         clean(case)

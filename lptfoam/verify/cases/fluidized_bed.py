@@ -85,6 +85,7 @@ def _run_bed(data: dict[str, Any], dest: Path, write_every: float, t_avg: float)
     set_control(case, writeInterval=write_every, writeFormat="ascii")
     res, wall = run(case)
     h = read_history(res)
+    assert scene.domain.size is not None  # a box domain
     dp, series = _bed_pressure(case, t_avg, scene.fluid.density, scene.domain.size[2])
     # bed weight per area from the mass in the system over the same window
     mask = h.t >= t_avg

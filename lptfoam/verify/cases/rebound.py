@@ -24,7 +24,7 @@ VOID = {"density": 1e-6, "viscosity": 1e-9}
 
 def rebound_scene(e: float, mu: float, dt: float | None) -> dict[str, Any]:
     d, size = 1e-3, 0.02
-    patches = [
+    patches: list[dict[str, Any]] = [
         {"name": "floor", "faces": ["zmin"], "kind": "wall", "particles": "rebound",
          "e": e, "mu": mu},
         {"name": "walls", "faces": ["xmin", "xmax", "ymin", "ymax", "zmax"], "kind": "wall"},

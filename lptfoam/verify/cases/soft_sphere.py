@@ -6,6 +6,7 @@ against Hertz; studies of the flow time step and collisionResolutionSteps.
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
 from typing import Any
@@ -125,7 +126,7 @@ def soft_sphere(work: Path, full: bool) -> Outcome:
         data = soft_scene(None)
         _, p2, h, w, c = run_single(
             data, work / f"steps{steps}", (0, 0, _z0(data)),
-            edit=lambda case, s=steps: _resolution_steps(case, s))  # fmt: skip
+            edit=functools.partial(_resolution_steps, steps=steps))  # fmt: skip
         st_steps.add(f"{steps} steps", steps, rel_err(_contact(h)[0], ref["e"]), w,
                      default=steps == p2["pair"]["resolution_steps"])  # fmt: skip
         clean(c)
