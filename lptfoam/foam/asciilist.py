@@ -59,7 +59,7 @@ BACKENDS = ("c", "pandas", "numpy")
 PANDAS_MIN_BYTES = 64 << 10
 
 
-def _pandas():
+def _pandas() -> Any:
     """pandas module or None (imported lazily: pandas is optional)."""
     global _pd, _pd_checked
     if _forced in ("c", "numpy"):
@@ -152,7 +152,7 @@ def _exact_ints(tokens: list[bytes]) -> np.ndarray:
 # --------------------------------------------------------------------------------------------
 
 
-def parse_flat_piece(piece: bytes, ncomp: int, pdt) -> np.ndarray | list[np.ndarray]:
+def parse_flat_piece(piece: bytes, ncomp: int, pdt: npt.DTypeLike) -> np.ndarray | list[np.ndarray]:
     """The values of one piece: a ``(rows, ncomp)`` array or its ``ncomp`` columns."""
     if not piece or piece.isspace():
         return np.empty((0, ncomp), pdt)
@@ -183,7 +183,7 @@ def parse_flat_piece(piece: bytes, ncomp: int, pdt) -> np.ndarray | list[np.ndar
     return vals.reshape(-1, ncomp)
 
 
-def parse_record_piece(piece: bytes, nscalar: int, nlabel: int) -> tuple:
+def parse_record_piece(piece: bytes, nscalar: int, nlabel: int) -> tuple[Any, Any]:
     """Scalars and labels of one piece of ``Cloud`` records: ``(rows, nscalar)`` and
     ``(rows, nlabel)`` arrays, or their columns."""
     ncols = nscalar + nlabel
@@ -276,7 +276,7 @@ def map_pieces(
     the peak under twice the result from ~1e6 values.
     """
 
-    def call(pc):  # the read of a range happens on the parsing thread
+    def call(pc: bytes | Range) -> Any:  # the read of a range happens on the parsing thread
         return fn(pc.load() if isinstance(pc, Range) else pc)
 
     first = next(pieces, None)
