@@ -4,18 +4,16 @@ choices the catalogue offers (built from its registry, so a new type needs no ed
 from __future__ import annotations
 
 import functools
-import math
 import operator
 from collections.abc import Callable
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+from pydantic import BeforeValidator, Field
 
 from lptfoam.models import registry as _catalogue
-from lptfoam.models.base import SubModel, as_type_table
+from lptfoam.models.base import WORD_PATTERN, SubModel, as_type_table
 
 FACES = ("xmin", "xmax", "ymin", "ymax", "zmin", "zmax")
-WORD_PATTERN = r"^[A-Za-z][A-Za-z0-9_]*$"
 NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_.-]*$"
 # pydantic matches these with Rust's regex, where `$` is the end of the text (a trailing
 # newline fails); never reuse them with Python's `re.match`, where `$` also matches before one
@@ -25,21 +23,7 @@ PATTERN_TEXT = {
 }
 
 Face = Literal["xmin", "xmax", "ymin", "ymax", "zmin", "zmax"]
-Word = Annotated[str, Field(pattern=WORD_PATTERN, max_length=64)]
 Vec3 = tuple[float, float, float]
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-Fraction01 = Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)]
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-
-
-def _finite_vec(v: Vec3) -> Vec3:
-    if not all(math.isfinite(c) for c in v):
-        raise ValueError("components must be finite numbers")
-    return v
 
 
 def _classes(family: str, keep: Callable[[type[SubModel]], bool] | None) -> list[type[SubModel]]:

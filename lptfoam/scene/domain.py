@@ -9,18 +9,15 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, PrivateAttr, ValidationInfo, field_validator, model_validator
 
-from lptfoam.scene.base import (
-    FACES,
-    Face,
+from lptfoam.models.base import (
     Fraction01,
     NonNegative,
+    Parameters,
     Positive,
-    Vec3,
     Word,
-    _finite_vec,
-    _Strict,
-    one_of,
+    finite_vec,
 )
+from lptfoam.scene.base import FACES, Face, Vec3, one_of
 from lptfoam.scene.limits import DOMAIN_EDGE, YOUNGS_MODULUS, unreserved_patch_name
 
 if TYPE_CHECKING:
@@ -31,7 +28,7 @@ else:
     Outcome = one_of("interactionResult")
 
 
-class Patch(_Strict):
+class Patch(Parameters):
     """A named boundary patch made of one or more faces of the box."""
 
     name: Word = Field(
@@ -73,7 +70,7 @@ class Patch(_Strict):
         if self.kind != "inlet" and self.velocity is not None:
             raise ValueError("'velocity' is only allowed on inlets")
         if self.velocity is not None:
-            _finite_vec(self.velocity)
+            finite_vec(self.velocity)
         if self.kind == "empty" and self.particles is not None:
             raise ValueError("'particles' is meaningless on an empty (2-D) patch")
         return self
@@ -85,7 +82,7 @@ class Patch(_Strict):
         return "escape" if self.kind in ("inlet", "outlet") else "rebound"
 
 
-class SymmetricGrading(_Strict):
+class SymmetricGrading(Parameters):
     """Cells refined towards both ends of an axis (a channel's two walls)."""
 
     symmetric: Annotated[float, Field(gt=0, le=1000)] = Field(
@@ -117,7 +114,7 @@ def _axis_cell_sizes(length: float, n: int, g: float | SymmetricGrading) -> list
 Edge = Annotated[Positive, DOMAIN_EDGE]
 
 
-class Domain(_Strict):
+class Domain(Parameters):
     """An axis-aligned box meshed by blockMesh, or an imported mesh (``mesh``)."""
 
     size: tuple[Edge, Edge, Edge] | None = Field(
@@ -151,7 +148,7 @@ class Domain(_Strict):
     @field_validator("origin")
     @classmethod
     def _finite_origin(cls, v: Vec3) -> Vec3:
-        return _finite_vec(v)
+        return finite_vec(v)
 
     @field_validator("mesh")
     @classmethod

@@ -8,21 +8,19 @@ from typing import TYPE_CHECKING, Annotated, Literal, TypeAlias
 from pydantic import Field, field_validator, model_validator
 
 from lptfoam.models import registry as _catalogue
-from lptfoam.models.base import SOLVERS, SubModel
+from lptfoam.models.base import (
+    SOLVERS,
+    NonNegative,
+    Parameters,
+    Positive,
+    SubModel,
+    Word,
+    finite_vec,
+)
 from lptfoam.models.distributions import FixedSize
 from lptfoam.models.forces import DragModel, ForceModel
 from lptfoam.models.injector import InjectionModel
-from lptfoam.scene.base import (
-    NAME_PATTERN,
-    NonNegative,
-    Positive,
-    Vec3,
-    Word,
-    _finite_vec,
-    _Strict,
-    one_of,
-    tagged,
-)
+from lptfoam.scene.base import NAME_PATTERN, Vec3, one_of, tagged
 from lptfoam.scene.checks import _check_injections, _check_models, _normalise_injections
 from lptfoam.scene.domain import Domain
 from lptfoam.scene.limits import (
@@ -110,7 +108,7 @@ def _forces_doc() -> str:
     return ", ".join(out)
 
 
-class Fluid(_Strict):
+class Fluid(Parameters):
     """The carrier fluid (incompressible, Newtonian)."""
 
     name: Word = Field("air", description="phase name used in field names (U.air, alpha.air)")
@@ -140,14 +138,14 @@ class Fluid(_Strict):
     @field_validator("velocity", "gravity")
     @classmethod
     def _finite(cls, v: Vec3) -> Vec3:
-        return _finite_vec(v)
+        return finite_vec(v)
 
     @property
     def kinematic_viscosity(self) -> float:
         return self.viscosity / self.density
 
 
-class Particles(_Strict):
+class Particles(Parameters):
     """The dispersed phase: solid spheres (or near-spheres) of one material."""
 
     density: Annotated[Positive, DENSITY] = Field(description="material density [kg/m3]")
@@ -204,7 +202,7 @@ class Particles(_Strict):
         return self.distribution.upper()
 
 
-class RunControl(_Strict):
+class RunControl(Parameters):
     """Time controls and output."""
 
     end_time: Annotated[Positive, END_TIME] = Field(description="simulated end time [s]")
@@ -231,7 +229,7 @@ class RunControl(_Strict):
         return self.write_interval if self.write_interval is not None else self.end_time / 10
 
 
-class ModelOverrides(_Strict):
+class ModelOverrides(Parameters):
     """Choices the user imposes; each wins over the advisor (which says if it disagrees)."""
 
     solver: Solver | None = Field(None, description="OpenFOAM solver")
@@ -304,7 +302,7 @@ class ModelOverrides(_Strict):
     )
 
 
-class Scene(_Strict):
+class Scene(Parameters):
     """A complete scene; see docs/scene-format.md for every key, its unit and default."""
 
     name: Annotated[str, Field(pattern=NAME_PATTERN, max_length=80)] = Field(
