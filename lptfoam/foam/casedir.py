@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Iterable
 from pathlib import Path
 
 __all__ = [
@@ -24,6 +25,7 @@ __all__ = [
     "STATUS_FILE",
     "SWEEP_FILE",
     "CaseDir",
+    "common_times",
     "is_decomposed",
     "latest_time",
     "list_processor_dirs",
@@ -152,11 +154,12 @@ def time_dir(case_dir: str | Path, time: float | str) -> Path:
     raise FileNotFoundError(f"no time directory {time!r} in {case}")
 
 
-def list_processor_dirs(case_dir: str | Path) -> list[Path]:
+def list_processor_dirs(case_dir: str | Path, *, refuse_collated: bool = True) -> list[Path]:
     """``processor0``, ``processor1``, ... sorted by number (not alphabetically).
 
     Raises NotImplementedError for collated decompositions (``processors<N>``), which this
-    reader does not support.
+    reader does not support; with ``refuse_collated=False`` (the runner) such a case simply
+    has no processor folders.
     """
     case = Path(case_dir)
     if not case.is_dir():
@@ -171,7 +174,7 @@ def list_processor_dirs(case_dir: str | Path) -> list[Path]:
             procs.append((int(m.group(1)), p))
         elif re.match(r"^processors\d+", p.name):
             collated = True
-    if collated and not procs:
+    if collated and not procs and refuse_collated:
         raise NotImplementedError(
             f"{case}: collated decomposition (processors<N>/) is not supported; "
             "use fileHandler uncollated"
@@ -187,11 +190,14 @@ def is_decomposed(case_dir: str | Path) -> bool:
 
 def list_processor_times(case_dir: str | Path) -> list[tuple[float, str]]:
     """Times present in *every* ``processor<N>`` directory, sorted; [] if not decomposed."""
-    procs = list_processor_dirs(case_dir)
-    if not procs:
-        return []
+    return common_times(list_processor_dirs(case_dir))
+
+
+def common_times(dirs: Iterable[Path]) -> list[tuple[float, str]]:
+    """Time directories present in every one of ``dirs`` (a missing folder has none), sorted;
+    [] for no folders."""
     common: dict[str, float] | None = None
-    for p in procs:
-        names = {name: v for v, name in list_times(p)}
+    for d in dirs:
+        names = {name: v for v, name in (list_times(d) if d.is_dir() else [])}
         common = names if common is None else {k: v for k, v in common.items() if k in names}
     return sorted((v, k) for k, v in (common or {}).items())

@@ -13,11 +13,10 @@ import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
-from lptfoam.foam.casedir import PLAN_FILE
+from lptfoam.foam.casedir import PLAN_FILE, list_processor_dirs
 
 from .context import cloud_names
 from .errors import RunRefused
-from .timefolders import _processor_dirs
 
 __all__: list[str] = []
 
@@ -138,7 +137,7 @@ def _check_renumber(case: Path, plan: _StepPlan, parallel: bool) -> None:
     steps = [c for _, c in plan.pre + plan.post]
     if not any(c[0] == "renumberMesh" for c in steps):
         return
-    decomposed = parallel or bool(_processor_dirs(case))
+    decomposed = parallel or bool(list_processor_dirs(case, refuse_collated=False))
     if decomposed and cloud_names(case):
         raise RunRefused(
             f"{case}: its Allrun runs renumberMesh on a decomposed case with a cloud: "

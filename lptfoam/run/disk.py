@@ -18,11 +18,12 @@ import re
 from pathlib import Path
 
 from lptfoam.foam.atomic import WriteFailed, free_bytes
+from lptfoam.foam.casedir import common_times, list_processor_dirs
 
 from .diagnose import Diagnosis
 from .logparse import LogSummary
 from .process import StepResult
-from .timefolders import _common_times, _processor_dirs, _time_dirs
+from .timefolders import _time_dirs
 
 __all__ = [
     "DISK_FULL",
@@ -70,9 +71,9 @@ def write_failure(err: WriteFailed, what: str, case: Path) -> Diagnosis:
 def space_needed(case: Path, start: float) -> int:
     """Bytes of the latest written time (after ``start``, else the start time): what the
     solver's next write needs at least."""
-    procs = _processor_dirs(case)
-    dirs = procs if procs and _common_times(procs) else [case]
-    times = _common_times(dirs) if len(dirs) > 1 else _time_dirs(case)
+    procs = list_processor_dirs(case, refuse_collated=False)
+    dirs = procs if procs and common_times(procs) else [case]
+    times = common_times(dirs) if len(dirs) > 1 else _time_dirs(case)
     later = [t for t in times if t[0] > start] or times
     if not later:
         return 0

@@ -39,6 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from lptfoam.foam.atomic import WriteFailed, classify
+from lptfoam.foam.casedir import common_times, list_processor_dirs
 from lptfoam.foam.dictionary import read_control
 
 from .allrun import _check_renumber, _plan_steps
@@ -51,7 +52,7 @@ from .process import StepResult, run_step
 from .record import RunResult
 from .stages import post, prepare, solve
 from .state import EventCallback, ProgressCallback, RunState, prewarm
-from .timefolders import _common_times, _processor_dirs, _time_dirs, quarantine_incomplete
+from .timefolders import _time_dirs, quarantine_incomplete
 
 __all__ = [
     "CaseHasResults",
@@ -146,8 +147,8 @@ def _start(
     clouds = cloud_names(case)
     plan = _plan_steps(case, solver)
     notes += plan.notes
-    procs = _processor_dirs(case)
-    proc_times = [t for t in _common_times(procs) if t[0] > start_time] if procs else []
+    procs = list_processor_dirs(case, refuse_collated=False)
+    proc_times = [t for t in common_times(procs) if t[0] > start_time] if procs else []
     times = [t for t in _time_dirs(case) if t[0] > start_time]
     if resume and n_procs == 1 and proc_times and (not times or proc_times[-1][0] > times[-1][0]):
         n_procs = len(procs)

@@ -18,7 +18,7 @@ from functools import partial
 from pathlib import Path
 from typing import Any
 
-from lptfoam.foam.casedir import INCOMPLETE_DIR
+from lptfoam.foam.casedir import INCOMPLETE_DIR, common_times, list_processor_dirs
 from lptfoam.foam.dictionary import set_control
 
 from .decompose import _decompose_dict
@@ -31,10 +31,8 @@ from .record import RunResult
 from .state import ProgressCallback, RunState, preload_post_run
 from .timefolders import (
     _aligned_writes,
-    _common_times,
     _last_complete_step,
     _next_resume_index,
-    _processor_dirs,
     _time_dirs,
     quarantine_incomplete,
     quarantine_uncommon,
@@ -84,7 +82,7 @@ def resume_point(run: RunState) -> RunResult | None:
         moved.update(quarantine_uncommon(dirs, start_time))
     if moved:
         run.note(f"incomplete time folders moved to {INCOMPLETE_DIR}/: {', '.join(sorted(moved))}")
-    remaining = _common_times(dirs) if len(dirs) > 1 else _time_dirs(case)
+    remaining = common_times(dirs) if len(dirs) > 1 else _time_dirs(case)
     latest = [t for t in remaining if t[0] > start_time]
     run.resumed_from = latest[-1][1] if latest else None
     if str(run.control.get("startFrom", "latestTime")) != "latestTime":
@@ -208,7 +206,9 @@ def solve(
             set_control(case, **restore)
         summary = parser.finish()
         latest = (
-            _common_times(run.procs or _processor_dirs(case)) if run.parallel else _time_dirs(case)
+            common_times(run.procs or list_processor_dirs(case, refuse_collated=False))
+            if run.parallel
+            else _time_dirs(case)
         )
         written_now = latest[-1][1] if latest else None
         diag = Diagnosis(
@@ -249,7 +249,7 @@ def post(
 ) -> RunResult:
     """Reconstruct, check the written results, diagnose, post-process; record the outcome."""
     case = run.case
-    if run.parallel and _processor_dirs(case):
+    if run.parallel and list_processor_dirs(case, refuse_collated=False):
         run.util("reconstructPar", ["reconstructPar", "-newTimes"], 3600)
 
     if expected_mass is None and summary.last is not None:

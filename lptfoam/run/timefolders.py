@@ -6,12 +6,11 @@ deleted); a resumed run keeps the write times of an uninterrupted one (:func:`_a
 
 from __future__ import annotations
 
-import re
 import shutil
 from pathlib import Path
 from typing import Any
 
-from lptfoam.foam.casedir import INCOMPLETE_DIR, list_times
+from lptfoam.foam.casedir import INCOMPLETE_DIR, common_times, list_times
 
 from .context import _num
 from .logparse import parse_log
@@ -66,7 +65,7 @@ def quarantine_incomplete(
 def quarantine_uncommon(dirs: list[Path], start: float = 0.0) -> set[str]:
     """Move the times (after ``start``) that not every processor folder has (a decomposed run
     killed while writing) to ``.lptfoam-incomplete/`` of their processor."""
-    common = {n for _, n in _common_times(dirs)}
+    common = {n for _, n in common_times(dirs)}
     moved: set[str] = set()
     for d in dirs:
         for _, name in _time_dirs(d):
@@ -119,20 +118,3 @@ def _next_resume_index(case: Path, solver: str) -> int:
     while (case / f"log.{solver}.resume{k}").exists():
         k += 1
     return k
-
-
-def _processor_dirs(case: Path) -> list[Path]:
-    procs = []
-    for p in case.glob("processor*"):
-        m = re.fullmatch(r"processor(\d+)", p.name)
-        if m and p.is_dir():
-            procs.append((int(m.group(1)), p))
-    return [p for _, p in sorted(procs)]
-
-
-def _common_times(dirs: list[Path]) -> list[tuple[float, str]]:
-    common: dict[str, float] | None = None
-    for d in dirs:
-        names = {name: v for v, name in _time_dirs(d)}
-        common = names if common is None else {k: v for k, v in common.items() if k in names}
-    return sorted((v, k) for k, v in (common or {}).items())

@@ -11,6 +11,7 @@ from hypothesis.extra import numpy as hnp
 
 from lptfoam.foam import asciilist as ff
 from lptfoam.foam.casedir import (
+    common_times,
     is_decomposed,
     latest_time,
     list_processor_dirs,
@@ -168,6 +169,25 @@ def test_collated_unsupported(tmp_path):
     (tmp_path / "processors4").mkdir()
     with pytest.raises(NotImplementedError):
         list_processor_dirs(tmp_path)
+
+
+def test_collated_is_no_decomposition_to_the_runner(tmp_path):
+    """The runner lists processor folders with refuse_collated=False: a collated case runs as
+    a serial one instead of failing on NotImplementedError."""
+    (tmp_path / "processors4" / "0").mkdir(parents=True)
+    assert list_processor_dirs(tmp_path, refuse_collated=False) == []
+    (tmp_path / "processor1").mkdir()
+    assert list_processor_dirs(tmp_path, refuse_collated=False) == [tmp_path / "processor1"]
+
+
+def test_common_times_of_folders(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    for d, times in ((a, ("0", "0.5", "1")), (b, ("0.5", "1", "2"))):
+        for t in times:
+            (d / t).mkdir(parents=True)
+    assert common_times([a, b]) == [(0.5, "0.5"), (1.0, "1")]
+    assert common_times([a, tmp_path / "missing"]) == []  # a missing folder has no times
+    assert common_times([]) == []
 
 
 # ----------------------------------------------------------------- property: round trips
