@@ -77,10 +77,11 @@ if TYPE_CHECKING:  # for type checkers and IDEs: the eager imports
 
 
 def __getattr__(name: str) -> Any:
+    # looked up in the defining module on every use, never cached here: the name stays the
+    # module's own object (a test that patches ``lptfoam.report.html.write_report`` patches
+    # ``lptfoam.write_report`` too)
     if name in _WHERE:
-        value = getattr(import_module(f".{_WHERE[name]}", __name__), name)
-        globals()[name] = value
-        return value
+        return getattr(import_module(f".{_WHERE[name]}", __name__), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 

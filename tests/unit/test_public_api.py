@@ -88,3 +88,15 @@ def test_the_import_parser_sees_submodule_imports():
     found = {m for _, m in _lptfoam_imports(PACKAGE / "report" / "html.py")}
     assert "lptfoam.results.case_results" in found
     assert "lptfoam" in found  # ``from lptfoam import __version__``
+
+
+def test_a_name_follows_its_defining_module(monkeypatch):
+    """Nothing is cached in the package: patching where a function lives patches the API
+    (the CLI's crash tests plant their bugs that way)."""
+    from lptfoam.report import html
+
+    original = lptfoam.write_report
+    monkeypatch.setattr(html, "write_report", len)
+    assert lptfoam.write_report is len
+    monkeypatch.undo()
+    assert lptfoam.write_report is original
