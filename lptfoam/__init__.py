@@ -14,8 +14,12 @@ Every name is imported on first use (PEP 562), so ``import lptfoam`` loads neith
 pydantic, and the command line starts at once.
 """
 
+from __future__ import annotations
+
 from importlib import import_module
-from typing import TYPE_CHECKING, Any
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (10 ms), read as such
+# by type checkers and by tests/unit/test_layers.py
 
 __version__ = "0.1.0"
 
@@ -56,6 +60,8 @@ _WHERE = {
 }
 
 if TYPE_CHECKING:  # for type checkers and IDEs: the eager imports
+    from typing import Any
+
     from .advisor.advise import advise
     from .advisor.plan import Plan
     from .case.writer import Case, CaseExistsError, write_case
