@@ -23,6 +23,7 @@ from collections.abc import Callable, Iterator
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from . import cparse, pdtable
 from .pdtable import ParseFailed
@@ -34,6 +35,7 @@ __all__ = [
     "ParseFailed",
     "Range",
     "ascii_backend",
+    "ascii_backend_status",
     "map_pieces",
     "parse_flat_piece",
     "parse_record_piece",
@@ -57,7 +59,7 @@ BACKENDS = ("c", "pandas", "numpy")
 PANDAS_MIN_BYTES = 64 << 10
 
 
-def _pandas():
+def _pandas() -> Any:
     """pandas module or None (imported lazily: pandas is optional)."""
     global _pd, _pd_checked
     if _forced in ("c", "numpy"):
@@ -86,6 +88,13 @@ def ascii_backend() -> str:
     return "pandas" if _pandas() is not None else "numpy"
 
 
+def ascii_backend_status() -> tuple[str, str]:
+    """:func:`ascii_backend` and a note for ``lptfoam check``: the compiled parser's file name
+    when it is in use, else why it is not ("" when it was merely set aside)."""
+    name = ascii_backend()
+    return name, cparse.library_path().name if name == "c" else cparse.why_unavailable()
+
+
 def use_ascii_backend(name: str | None) -> None:
     """Force the ASCII backend ('c', 'pandas', 'numpy'; benchmarks and tests), or None to go
     back to the fastest available. 'c' alone falls back to numpy, not to pandas."""
@@ -106,7 +115,7 @@ _EXACT_FLOAT_INT = 2.0**53
 _PAREN_TO_SPACE = bytes.maketrans(b"()", b"  ")
 
 
-def _np_numbers(text: bytes | bytearray | memoryview, dtype: np.dtype) -> np.ndarray:
+def _np_numbers(text: bytes | bytearray | memoryview, dtype: npt.DTypeLike) -> np.ndarray:
     """Whitespace-separated numbers in ``text`` (parentheses count as whitespace), 1-D.
 
     Raises :class:`ParseFailed` on anything that is not a number (labels: an integer).
@@ -143,7 +152,7 @@ def _exact_ints(tokens: list[bytes]) -> np.ndarray:
 # --------------------------------------------------------------------------------------------
 
 
-def parse_flat_piece(piece: bytes, ncomp: int, pdt) -> np.ndarray | list[np.ndarray]:
+def parse_flat_piece(piece: bytes, ncomp: int, pdt: npt.DTypeLike) -> np.ndarray | list[np.ndarray]:
     """The values of one piece: a ``(rows, ncomp)`` array or its ``ncomp`` columns."""
     if not piece or piece.isspace():
         return np.empty((0, ncomp), pdt)
@@ -174,7 +183,7 @@ def parse_flat_piece(piece: bytes, ncomp: int, pdt) -> np.ndarray | list[np.ndar
     return vals.reshape(-1, ncomp)
 
 
-def parse_record_piece(piece: bytes, nscalar: int, nlabel: int) -> tuple:
+def parse_record_piece(piece: bytes, nscalar: int, nlabel: int) -> tuple[Any, Any]:
     """Scalars and labels of one piece of ``Cloud`` records: ``(rows, nscalar)`` and
     ``(rows, nlabel)`` arrays, or their columns."""
     ncols = nscalar + nlabel
@@ -267,7 +276,7 @@ def map_pieces(
     the peak under twice the result from ~1e6 values.
     """
 
-    def call(pc):  # the read of a range happens on the parsing thread
+    def call(pc: bytes | Range) -> Any:  # the read of a range happens on the parsing thread
         return fn(pc.load() if isinstance(pc, Range) else pc)
 
     first = next(pieces, None)

@@ -140,7 +140,7 @@ class FoamFileReader(TokenReader):
 
     def read_binary_into(self, out: np.ndarray, what: str = "list") -> None:
         """Fill ``out`` (C-contiguous) with the next ``out.nbytes`` raw bytes."""
-        mv = memoryview(out.reshape(-1).view(np.uint8))
+        mv = out.reshape(-1).view(np.uint8).data
         total = len(mv)
         k = min(total, len(self._buf) - self._pos)
         mv[:k] = self._buf[self._pos : self._pos + k]
@@ -197,7 +197,7 @@ class FoamFileReader(TokenReader):
             return None
         return size - k + e
 
-    def _ascii_pieces(self, last: bool = False) -> Iterator[bytes]:
+    def _ascii_pieces(self, last: bool = False) -> Iterator[bytes | Range]:
         """Pieces of an ASCII list body (cursor behind ``(``), each ending at a line break.
 
         Stops at (and consumes) the closing ``)`` -- for multi-line lists the first ``)`` that
@@ -317,7 +317,7 @@ class FoamFileReader(TokenReader):
             if out is None:
                 parts.append(np.column_stack(vals) if isinstance(vals, list) else vals)
                 continue
-            if filled + k > n:
+            if filled + k > len(out):
                 raise self.error(f"{what}: more than the declared {n} elements")
             put_rows(out, filled, vals)
             filled += k
@@ -347,6 +347,7 @@ class FoamFileReader(TokenReader):
         if kind == "empty":
             return np.empty((0, ncomp) if ncomp > 1 else 0, _native(dtype))
         if kind == "{":
+            assert n is not None  # only an ASCII "(" list comes without its size
             self.check_room(n, 0, what)
             if not uniform_ok:
                 raise self.error(f"{what}: uniform 'N{{value}}' form not allowed here")
@@ -356,6 +357,7 @@ class FoamFileReader(TokenReader):
                 return np.broadcast_to(v, (n, ncomp)).copy()
             return np.full(n, v[0], v.dtype)
         if self.binary:
+            assert n is not None  # a binary list always has its size
             return self.read_binary_array(n, ncomp, dtype, what)
         out = self.read_ascii_flat(n, ncomp, dtype, what, last)
         if not is_label:

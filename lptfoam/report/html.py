@@ -212,7 +212,7 @@ def _pictures(results: Any, m: dict[str, Any], times: list[float] | None,
     if not snaps or results.mesh is None:
         return []
     if times:
-        chosen = [min(snaps, key=lambda s, t=t: abs(s.time - t)) for t in times]
+        chosen = [min(snaps, key=lambda s: abs(s.time - t)) for t in times]
     else:
         chosen = [snaps[0], snaps[len(snaps) // 2], snaps[-1]]
     chosen = list({id(s): s for s in chosen}.values())
@@ -307,6 +307,6 @@ def write_report(
         read_warnings=m.get("warnings", []),
         accuracy=accuracy(m.get("plan")),
     )
-    path = CaseDir(out).report_file
+    path: Path = CaseDir(out).report_file
     write_text_atomic(path, html)
     return path

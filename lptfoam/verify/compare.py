@@ -23,6 +23,8 @@ import math
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from lptfoam.advisor.plan import Decision
 from lptfoam.scene import parse_scene
 from lptfoam.verify.core import (
@@ -83,6 +85,7 @@ def dilute(work: Path, full: bool) -> dict[str, Any]:
     for name, (sc, pl) in {"advisor": (s1, p1), "everything on": (s2, p2)}.items():
         case = write(sc, pl, work / name.replace(" ", "-"))
         res, wall = run(case)
+        assert res.summary is not None  # a run that parsed its log
         rec = res.summary.records[-1]
         out["plans"][name] = {
             "wall_time": wall, "result": _fates(rec),
@@ -112,6 +115,7 @@ def dense(work: Path, full: bool) -> dict[str, Any]:
     s2, p2 = _everything_on(data, model, _forces(["gravity", "pressureGradient", "virtualMass"]))
     out: dict[str, Any] = {"scene": "settling-column (dense)", "plans": {}}
     size = s1.domain.size
+    assert size is not None  # a box domain
     area = size[0] * size[1]
     for name, (sc, pl) in {"advisor": (s1, p1), "everything on": (s2, p2)}.items():
         case = write(sc, pl, work / ("dense-" + name.replace(" ", "-")))
@@ -121,7 +125,8 @@ def dense(work: Path, full: bool) -> dict[str, Any]:
         cl = read_cloud(case / t_last, fields=("positions", "d", "nParticle"))
         a_pack = pl["alpha_packed"]
         hb, _, _ = profile_front(cl, size[2], area, 0.5 * a_pack, 0.0025)
-        v_p = float((cl["nParticle"] * math.pi * cl["d"] ** 3 / 6).sum())
+        n_p, d_p = np.asarray(cl["nParticle"]), np.asarray(cl["d"])
+        v_p = float((n_p * math.pi * d_p**3 / 6).sum())
         out["plans"][name] = {
             "wall_time": wall,
             "result": {"bed_height": hb, "bed_height_expected": v_p / (area * a_pack),
