@@ -52,6 +52,7 @@ class _LazyGroup(HandledGroup):
         "models": ("lptfoam.models.cli:models", "List every sub-model type lptfoam writes."),
         "sweep": ("lptfoam.sweep.cli:sweep", "Parameter sweeps, local or as Slurm job arrays."),
         "verify": ("lptfoam.verify.cli:verify", "Verification cases through the real solvers."),
+        "converge": ("lptfoam.converge.cli:converge", "Error bars, cheapest adequate setting."),
     }
 
     def list_commands(self, ctx: click.Context) -> list[str]:

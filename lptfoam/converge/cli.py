@@ -1,0 +1,190 @@
+"""``lptfoam converge SCENE -o DIR``: error bars for a scene and the cheapest adequate setting.
+
+Exit codes as in the main CLI: 0 a tuned setting was found (every run finished), 1 some run
+failed or no setting is within the tolerance (the outputs say which), 2 bad input (nothing
+run), 3 another process runs this study, 130 interrupted (run the same command to resume).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any
+
+import click
+
+from lptfoam.entry import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED
+
+EXIT_BUSY = 3
+
+
+def _bad(msg: str) -> None:
+    click.echo(msg, err=True)
+    sys.exit(EXIT_BAD_INPUT)
+
+
+@click.command(context_settings={"help_option_names": ["-h", "--help"]})
+@click.argument("scene", type=click.Path(exists=True, dir_okay=False))
+@click.option(
+    "-o",
+    "--output",
+    "out",
+    required=True,
+    type=click.Path(file_okay=False),
+    help="Study folder (sweep, converge.json, tuned.toml, converge.html).",
+)
+@click.option(
+    "--metric",
+    "metrics",
+    multiple=True,
+    metavar="NAME",
+    help="A metric (repeat for several): a metrics.json name or path "
+    "(bed_height, size.d50, series.mean_velocity[-1][2]) or a derived one "
+    "(deposited_fraction ...) [default: the archetype's, docs/converge.md].",
+)
+@click.option(
+    "--tolerance",
+    type=float,
+    default=0.05,
+    show_default=True,
+    help="Allowed total error: relative to the value (fractions: absolute).",
+)
+@click.option(
+    "--seeds",
+    type=int,
+    default=3,
+    show_default=True,
+    help="Runs with different seeds at the plan's setting (>= 2).",
+)
+@click.option(
+    "--backend", type=click.Choice(["local", "slurm"]), default="local", show_default=True
+)
+@click.option(
+    "-j",
+    "--cores",
+    type=click.IntRange(1, 4096),
+    default=None,
+    help="Local: cores to use [default: all].",
+)
+@click.option("-q", "--quiet", is_flag=True, help="No progress view.")
+def converge(
+    scene: str,
+    out: str,
+    metrics: tuple[str, ...],
+    tolerance: float,
+    seeds: int,
+    backend: str,
+    cores: int | None,
+    quiet: bool,
+) -> None:
+    """Ladders of time step, particles per parcel and mesh, and seeds, around the plan of SCENE.
+
+    Runs them through the sweep engine (resumable; --backend slurm for job arrays), reports
+    per metric the observed order, Richardson value, GCI band, seed scatter and cost, and
+    writes DIR/tuned.toml: the cheapest setting within the tolerance for every metric.
+    """
+    import math
+
+    from lptfoam.converge.metrics import MetricError
+    from lptfoam.converge.study import StudyError
+    from lptfoam.scene import SceneError
+    from lptfoam.sweep.errors import SweepError
+
+    if not (math.isfinite(tolerance) and tolerance > 0):
+        _bad(f"--tolerance {tolerance:g}: must be a number > 0 (e.g. 0.05 for 5 %)")
+    if seeds < 2:
+        _bad(f"--seeds {seeds}: must be at least 2 (a scatter needs two runs)")
+    from lptfoam.converge.study import prepare_study
+
+    try:
+        study = prepare_study(scene, out, list(metrics) or None, seeds)
+    except (MetricError, StudyError, SceneError, SweepError) as err:
+        _bad(str(err))
+    sys.exit(_run_and_report(study, backend, cores, tolerance, seeds, quiet))
+
+
+def _run_and_report(
+    study: Any, backend: str, cores: int | None, tolerance: float, seeds: int, quiet: bool
+) -> int:
+    from rich.console import Console
+
+    from lptfoam.converge.analysis import analyse
+    from lptfoam.converge.outputs import write_html, write_json, write_tuned
+    from lptfoam.converge.study import read_runs, run_study
+    from lptfoam.sweep.backends import SlurmError
+    from lptfoam.sweep.sweepdir import SweepBusy
+
+    console = Console(highlight=False)
+    try:
+        run_study(study, backend, cores, quiet)
+    except SweepBusy as exc:
+        click.echo(str(exc), err=True)
+        return EXIT_BUSY
+    except SlurmError as exc:
+        click.echo(str(exc), err=True)
+        return EXIT_FAILED
+    except KeyboardInterrupt:
+        click.echo("interrupted; run the same command again to resume", err=True)
+        return EXIT_INTERRUPTED
+    runs = read_runs(study)
+    result = analyse(study.design, runs, study.metrics, tolerance)
+    inputs = {
+        "scene": str(study.scene_path),
+        "metrics": study.metrics,
+        "archetype": study.archetype,
+        "tolerance": tolerance,
+        "seeds": seeds,
+        "backend": backend,
+        "design": study.design.to_dict(),
+    }
+    out = Path(study.out)
+    tuned = out / "tuned.toml"
+    if result["chosen"] is not None:
+        write_tuned(tuned, study.scene_text, study.scene_path, study.design, result)
+    else:
+        tuned.unlink(missing_ok=True)  # an earlier study's choice no longer holds
+    write_json(out / "converge.json", inputs, result)
+    write_html(out / "converge.html", f"Convergence study: {study.scene.name}", inputs, result)
+    _print(console, study, result, tuned)
+    return EXIT_FAILED if result["failed"] or result["chosen"] is None else 0
+
+
+def _print(console: Any, study: Any, result: dict[str, Any], tuned: Path) -> None:
+    def say(text: str) -> None:
+        console.print(text, markup=False, soft_wrap=True)
+
+    say(
+        f"converge {study.scene.name}: metrics {', '.join(study.metrics)} ({study.archetype}); "
+        f"cost = {result['cost_name']}"
+    )
+    for m, d in result["metrics"].items():
+        s = d["seeds"]
+        say(
+            f"  {m}: reference {_g(d['reference_value'])}, tolerance "
+            f"{_g(d['tolerance_absolute'])} ({d['tolerance_kind']} {d['tolerance']:g}); seeds "
+            f"n {s['n']}, se {_g(s['standard_error'])}"
+        )
+        for lad in d["ladders"]:
+            e = lad["estimate"]
+            extra = (
+                f", order {e['order']:.3g}, Richardson {_g(e['extrapolated'])}, GCI_fine "
+                f"{_g(e['gci_fine'])}"
+                if e["kind"] == "monotonic"
+                else ""
+            )
+            say(f"    {lad['ladder']}: {e['kind']}{extra}")
+    for f in result["failed"]:
+        say(
+            f"  FAILED run {f['run']} ({f['case_id']}): {f['kind']}: {f['message'][:200]} "
+            "(left out of the fit)"
+        )
+    for n in result["notes"]:
+        say(f"  note: {n}")
+    ch = result["chosen"]
+    if ch is not None:
+        say(f"  chosen: {ch['setting']} (modelled cost {_g(ch['cost'])} s): {tuned}")
+    say(f"  report: {Path(study.out) / 'converge.html'}")
+
+
+def _g(v: Any) -> str:
+    return "none" if v is None else f"{v:.4g}"

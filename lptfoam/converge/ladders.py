@@ -1,0 +1,280 @@
+"""The runs of a convergence study: one ladder per numerical setting, and seeds, around a plan.
+
+Around the advisor's plan (the *base* setting) each setting that matters for the scene gets a
+ladder, finest level first, every other setting held at its base value (one at a time):
+
+* the time step: the steps per write interval times 4, 2, 1 and (where the base has two or
+  more) about one half, so every level ends on the write times; ratio 2 (the coarse level's
+  ratio is exact, not necessarily 2);
+* particles per parcel, ratio 4 (base / 4, base, base x 4), where the base has at least
+  :data:`MIN_PPP` particles per parcel and collisions do not need one;
+* the box mesh, cells x2 per axis over the axes with more than one cell (all axes when none
+  has), levels x2, x1 and /2 (or x4, x2, x1 where the cells cannot be halved); an imported
+  mesh is skipped, with a note;
+* seeds at the base setting: every random fill's ``injection[i].seed`` (v1912's own cloud
+  generator starts from a fixed state and has no dictionary entry, so the injection models'
+  random draws cannot be varied from a scene: see docs/converge.md).
+
+The integration scheme and particles per parcel are pinned to the plan's (the advisor would
+otherwise switch schemes as the step changes), so each ladder varies exactly one setting.
+:func:`sweep_data` turns the runs into a sweep file (a list design) for the sweep engine.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+__all__ = ["MIN_PPP", "Design", "Ladder", "Level", "build_design", "sweep_data"]
+
+MIN_PPP = 4.0  #: fewer particles per parcel than this: parcels are (nearly) single particles
+MAX_CELLS = 2_000_000  #: the scene's own limit on a box mesh
+
+AXES = {  # ladder -> (sweep axis, scene field, the table and key of tuned.toml)
+    "time_step": ("dt", "model.time_step", ("model", "time_step")),
+    "particles_per_parcel": (
+        "ppp",
+        "model.particles_per_parcel",
+        ("model", "particles_per_parcel"),
+    ),
+    "mesh": ("cells", "domain.cells", ("domain", "cells")),
+}
+FORMAL_ORDER = {"time_step": 1.0}  #: for a two-level fallback (Euler and OpenFOAM's analytical)
+
+
+@dataclass
+class Level:
+    value: Any
+    run: str  #: the name of the run that measures it ("base" for the base setting)
+
+
+@dataclass
+class Ladder:
+    """One setting's levels, finest first, and the refinement ratios between neighbours."""
+
+    name: str
+    label: str
+    levels: list[Level]
+    ratios: list[float]
+    base: int  #: index of the base setting's level
+
+    @property
+    def axis(self) -> str:
+        return AXES[self.name][0]
+
+    @property
+    def override(self) -> tuple[str, str]:
+        return AXES[self.name][2]
+
+
+@dataclass
+class Design:
+    """Everything converge runs: the base setting, the ladders, the seeds; run name -> params."""
+
+    base: dict[str, Any]
+    ladders: list[Ladder]
+    seeds: list[str]  #: run names, the base first
+    runs: dict[str, dict[str, Any]] = field(default_factory=dict)
+    pinned: dict[str, Any] = field(default_factory=dict)  #: scene path -> value, every run
+    seed_fields: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "base": self.base,
+            "pinned": self.pinned,
+            "ladders": [
+                {
+                    "name": lad.name,
+                    "label": lad.label,
+                    "ratios": lad.ratios,
+                    "base": lad.base,
+                    "levels": [{"value": lv.value, "run": lv.run} for lv in lad.levels],
+                }
+                for lad in self.ladders
+            ],
+            "seeds": self.seeds,
+            "seed_fields": self.seed_fields,
+            "runs": self.runs,
+            "notes": self.notes,
+        }
+
+    def drop(self, run: str, why: str) -> None:
+        """Leave out a run the scene refuses (a level out of a field's range, say)."""
+        self.runs.pop(run, None)
+        self.notes.append(f"run {run} left out before running: {why}")
+        self.seeds = [s for s in self.seeds if s != run]
+        for lad in self.ladders:
+            keep = [i for i, lv in enumerate(lad.levels) if lv.run != run]
+            if len(keep) == len(lad.levels):
+                continue
+            ratios = []
+            for a, b in zip(keep, keep[1:], strict=False):
+                ratios.append(math.prod(lad.ratios[a:b]))
+            lad.base = keep.index(lad.base) if lad.base in keep else lad.base
+            lad.levels = [lad.levels[i] for i in keep]
+            lad.ratios = ratios
+        self.ladders = [lad for lad in self.ladders if len(lad.levels) >= 2]
+
+
+def _g(x: float) -> float:
+    return float(f"{x:.12g}")
+
+
+def _time_step_levels(dt: float, write: float) -> tuple[list[float], list[float], int]:
+    n = write / dt
+    if abs(n - round(n)) < 1e-6 * n and round(n) >= 1:
+        n = round(n)
+        steps = [4 * n, 2 * n, n] + ([max(1, n // 2)] if n >= 2 else [])
+        return (
+            [_g(write / s) for s in steps],
+            [steps[i] / steps[i + 1] for i in range(len(steps) - 1)],
+            2,
+        )
+    return [_g(dt / 4), _g(dt / 2), dt, _g(2 * dt)], [2.0, 2.0, 2.0], 2
+
+
+def _mesh_levels(cells: list[int]) -> tuple[list[list[int]], int] | None:
+    axes = [i for i, c in enumerate(cells) if c > 1] or [0, 1, 2]
+
+    def scaled(f: float) -> list[int]:
+        return [int(c * f) if i in axes else c for i, c in enumerate(cells)]
+
+    if all(cells[i] % 2 == 0 for i in axes):
+        levels, base = [scaled(2), list(cells), scaled(0.5)], 1
+    else:
+        levels, base = [scaled(4), scaled(2), list(cells)], 2
+    while levels and math.prod(levels[0]) > MAX_CELLS:
+        levels, base = levels[1:], base - 1
+    return (levels, base) if len(levels) >= 2 and base >= 0 else None
+
+
+def build_design(scene: Any, plan: Any, n_seeds: int) -> Design:
+    """The ladders and seeds around ``plan`` (the scene's advisor plan)."""
+    dt0 = float(plan["time_step"])
+    ppp0 = float(plan["particles_per_parcel"])
+    base: dict[str, Any] = {"dt": dt0}
+    ladders: list[Ladder] = []
+    notes: list[str] = []
+    pinned: dict[str, Any] = {"model.integration": plan["integration"]}
+
+    dts, ratios, b = _time_step_levels(dt0, scene.run.write_every)
+    ladders.append(Ladder("time_step", "time step [s]", [Level(v, "") for v in dts], ratios, b))
+    if plan["collisions"] != "none":
+        pinned["model.particles_per_parcel"] = ppp0
+        notes.append(
+            "particles per parcel: not varied (resolved collisions need one particle per parcel)"
+        )
+    elif ppp0 < MIN_PPP:
+        pinned["model.particles_per_parcel"] = ppp0
+        notes.append(
+            f"particles per parcel: not varied (the plan has {ppp0:g}: parcels are "
+            "single particles or nearly)"
+        )
+    else:
+        base["ppp"] = ppp0
+        vals = [_g(ppp0 / 4), ppp0, _g(ppp0 * 4)]
+        ladders.append(
+            Ladder(
+                "particles_per_parcel",
+                "particles per parcel",
+                [Level(v, "") for v in vals],
+                [4.0, 4.0],
+                1,
+            )
+        )
+    if scene.domain.mesh is not None:
+        notes.append(
+            f"mesh: not varied (imported mesh {scene.domain.mesh}: lptfoam cannot "
+            "refine it; run converge on a refined copy to measure it)"
+        )
+    else:
+        found = _mesh_levels(list(scene.domain.cells))
+        if found is None:
+            notes.append("mesh: not varied (no refinement within the 2,000,000-cell limit)")
+        else:
+            levels, b = found
+            base["cells"] = list(scene.domain.cells)
+            ladders.append(
+                Ladder(
+                    "mesh",
+                    "cells (x, y, z)",
+                    [Level(v, "") for v in levels],
+                    [2.0] * (len(levels) - 1),
+                    b,
+                )
+            )
+
+    fills = [
+        (i, inj)
+        for i, inj in enumerate(scene.injection)
+        if inj.kind == "fill" and getattr(inj, "arrangement", "") == "random"
+    ]
+    seed_fields = [f"injection[{i}].seed" for i, _ in fills]
+    if fills:
+        s0 = int(fills[0][1].seed)
+        base["seed"] = s0
+        seed_values = [s0 + k for k in range(n_seeds)]
+        notes.append(
+            f"seeds: the random fill position{'s' if len(fills) > 1 else ''} "
+            f"({', '.join(seed_fields)}), {n_seeds} seeds"
+        )
+    else:
+        seed_values = []
+        notes.append(
+            "seeds: nothing this scene can seed (no random fill); the injection "
+            "models' and turbulence models' random draws come from v1912's cloud "
+            "generator, which starts from a fixed state: the stochastic error is not "
+            "estimated, so every total error is a partial (discretisation) estimate"
+        )
+    notes.append(
+        "not varied: the cloud's random stream (v1912 sets no seed from a dictionary), "
+        "the integration scheme (pinned to the plan's)"
+    )
+
+    design = Design(base, ladders, [], pinned=pinned, seed_fields=seed_fields, notes=notes)
+    design.runs["base"] = dict(base)
+    for lad in ladders:
+        for k, lv in enumerate(lad.levels):
+            if k == lad.base:
+                lv.run = "base"
+                continue
+            lv.run = f"{lad.name}[{k}]"
+            design.runs[lv.run] = {**base, lad.axis: lv.value}
+    for k, s in enumerate(seed_values):
+        name = "base" if k == 0 else f"seed[{k}]"
+        design.seeds.append(name)
+        if k:
+            design.runs[name] = {**base, "seed": s}
+    if not seed_values:
+        design.seeds = ["base"]
+    return design
+
+
+def sweep_data(design: Design, scene_path: str, name: str, scene: Any) -> dict[str, Any]:
+    """The sweep file of the design's runs (a list design; one axis per varied setting)."""
+    axes: dict[str, Any] = {}
+    for lad in design.ladders:
+        axes[lad.axis] = {"field": AXES[lad.name][1], "label": lad.label}
+    axes.setdefault("dt", {"field": "model.time_step", "label": "time step [s]"})
+    derived: dict[str, Any] = {}
+    if design.seed_fields:
+        axes["seed"] = {"field": design.seed_fields[0], "label": "fill seed"}
+        s0 = design.base["seed"]
+        for k, f in enumerate(design.seed_fields[1:], start=1):
+            own = int(scene.injection[int(f.split("[")[1].split("]")[0])].seed)
+            derived[f"seed_{k}"] = {"expr": f"seed + {own - s0}", "field": f}
+    names = list(axes)
+    points = [{a: p[a] for a in names} for p in design.runs.values()]
+    data: dict[str, Any] = {
+        "name": name,
+        "description": f"lptfoam converge of {scene.name}: ladders and seeds around the plan",
+        "scene": scene_path,
+        "set": dict(design.pinned),
+        "axes": axes,
+        "design": [{"kind": "list", "points": points}],
+    }
+    if derived:
+        data["derived"] = derived
+    return data

@@ -1,0 +1,147 @@
+"""A convergence study of one scene through the sweep engine: prepare, run (or resume), read.
+
+:func:`prepare_study` plans the scene, builds the design (:mod:`.ladders`), leaves out runs
+the scene refuses, writes the sweep file ``DIR/converge-sweep.toml`` and prepares the sweep
+folder ``DIR/sweep`` (manifest, SQLite store) with :func:`lptfoam.sweep.orchestrate.prepare`;
+:func:`run_study` runs it with a sweep backend (local cores or Slurm job arrays), so a killed
+study resumes where it stopped and nothing here runs a solver itself; :func:`read_runs`
+reads each run's status from the store and its metrics from its case folder.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from lptfoam.converge.analysis import RunResult
+from lptfoam.converge.ladders import Design, build_design, sweep_data
+from lptfoam.converge.metrics import check_metrics, default_metrics, read_metric
+from lptfoam.converge.tomlout import dumps
+from lptfoam.foam.atomic import write_json_atomic
+
+__all__ = ["Study", "StudyError", "prepare_study", "read_runs", "run_study"]
+
+SWEEP_FILE = "converge-sweep.toml"
+DESIGN_FILE = "converge-design.json"
+
+
+class StudyError(ValueError):
+    """Bad input of a study (exit 2): the option or field, and what is allowed."""
+
+
+@dataclass
+class Study:
+    scene_path: Path
+    scene_text: str
+    scene: Any
+    plan: Any
+    design: Design
+    metrics: list[str]
+    archetype: str
+    out: Path
+    sweep: Any
+    sweep_dir: Any
+
+
+def _key(params: dict[str, Any], axes: list[str]) -> str:
+    return json.dumps({a: params.get(a) for a in axes}, sort_keys=True)
+
+
+def prepare_study(
+    scene_path: str | Path, out: str | Path, metrics: list[str] | None, n_seeds: int
+) -> Study:
+    """Plan, design, check and prepare the sweep (raises StudyError, SceneError, SweepError)."""
+    from lptfoam.advisor.advise import advise
+    from lptfoam.scene import load_scene
+    from lptfoam.sweep.cases import build_cases, build_scene
+    from lptfoam.sweep.errors import SweepError
+    from lptfoam.sweep.orchestrate import prepare
+    from lptfoam.sweep.spec import parse_sweep
+
+    if n_seeds < 2:
+        raise StudyError(f"--seeds {n_seeds}: at least 2 seeds are needed for a scatter")
+    chosen = check_metrics(list(metrics)) if metrics else None
+    scene_path = Path(scene_path).resolve()
+    scene = load_scene(scene_path)
+    plan = advise(scene)
+    archetype = "chosen with --metric"
+    if chosen is None:
+        chosen, archetype = default_metrics(scene, plan)
+    design = build_design(scene, plan, n_seeds)
+    out = Path(out).resolve()
+    name = f"converge-{scene.name}"[:60].rstrip("_.-")
+    data = sweep_data(design, str(scene_path), name, scene)
+    sweep = parse_sweep(data, f"converge of {scene_path}", base_dir=out)
+    axes = list(sweep.axes)
+    runs_by_key = {_key(p, axes): n for n, p in design.runs.items()}
+    for case in build_cases(sweep):
+        try:
+            build_scene(sweep.base, case, mesh_dirs=sweep.mesh_dirs)
+        except SweepError as err:
+            run = runs_by_key[_key(case.params, axes)]
+            if run == "base":
+                raise
+            design.drop(run, "; ".join(msg for _, msg in err.problems))
+    data = sweep_data(design, str(scene_path), name, scene)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / SWEEP_FILE).write_text(
+        dumps(data, header=f"Written by lptfoam converge for {scene_path}; run by it.")
+    )
+    sweep, sd = prepare(out / SWEEP_FILE, out / "sweep")
+    write_json_atomic(out / DESIGN_FILE, {"metrics": chosen, **design.to_dict()})
+    text = scene_path.read_text(encoding="utf-8")
+    return Study(scene_path, text, scene, plan, design, chosen, archetype, out, sweep, sd)
+
+
+def run_study(study: Study, backend: str, cores: int | None, quiet: bool = False) -> dict:
+    """Run (or resume) the study's sweep; returns the store's status counts."""
+    from lptfoam.sweep.backends import LocalBackend, SlurmBackend
+    from lptfoam.sweep.orchestrate import run_sweep
+    from lptfoam.sweep.view import SweepView
+
+    sd = study.sweep_dir
+    cases = sd.cases()
+    if backend == "slurm":
+        chosen = SlurmBackend(sd, study.sweep.name, study.sweep.slurm, wait=True)
+    else:
+        chosen = LocalBackend(sd, cores=cores)
+    view = SweepView(f"converge {study.scene.name}", len(cases), quiet=quiet)
+    return run_sweep(sd, cases, chosen, view)
+
+
+def read_runs(study: Study) -> dict[str, RunResult]:
+    """Each run of the design: its status from the store, its metrics from its case folder."""
+    from lptfoam.sweep.sweepdir import collect
+
+    sd = study.sweep_dir
+    with sd.store() as store:
+        collect(sd, store)
+        rows = {r["case_id"]: r for r in store.rows()}
+    axes = list(study.sweep.axes)
+    by_key = {_key(c.params, axes): c for c in sd.cases()}
+    out: dict[str, RunResult] = {}
+    for name, params in study.design.runs.items():
+        case = by_key.get(_key(params, axes))
+        row = rows.get(case.case_id) if case is not None else None
+        if case is None or row is None:
+            out[name] = RunResult(name, "missing", message="not in the sweep's store")
+            continue
+        r = RunResult(
+            name,
+            row["status"],
+            kind=row.get("kind") or "",
+            message=row.get("message") or "",
+            case_id=case.case_id,
+            case_path=str(sd.case_path(case.case_id)),
+            times={k: row.get(k) for k in ("cpu_time", "solver_time", "wall_time")},
+        )
+        if r.ok:
+            for m in study.metrics:
+                v, why = read_metric(Path(r.case_path), m)
+                r.values[m] = v
+                if why:
+                    r.why[m] = why
+        out[name] = r
+    return out
