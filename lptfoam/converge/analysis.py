@@ -12,7 +12,8 @@ the Student-t prediction half-width ``t s sqrt(1 + 1/n)`` of a single new run, s
 modelled as the base run's cost times each ladder's cost ratio to its base level (the
 ladders are one-at-a-time; the combination itself is not run), a finer level never cheaper
 than a coarser one. The chosen setting is the cheapest candidate whose total error is within
-the tolerance for every metric (of equal costs, the coarser).
+the tolerance for every metric (of equal costs, the coarser) that its own runs confirm
+(:func:`confirm`).
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from lptfoam.physics.convergence import (
     student_t_quantile,
 )
 
-__all__ = ["CPU_TIME_FLOOR", "RunResult", "analyse", "cost_name"]
+__all__ = ["CPU_TIME_FLOOR", "RunResult", "analyse", "confirm", "cost_name", "next_candidate"]
 
 #: values of a ladder that differ by less than this (relative) differ by round-off only
 ROUNDOFF = 1e-9
@@ -181,8 +182,6 @@ def analyse(
             "missing": missing,
         }
     candidates = _candidates(design, runs, metrics, estimates, seed_band, tol_abs, cname, base_cost)
-    ok = [c for c in candidates if c["within"]]
-    chosen = min(ok, key=lambda c: (c["cost"], c["refinement"])) if ok else None
     default = next((c for c in candidates if c["is_base"]), None)
     for m in metrics:
         per_metric[m]["front"] = _front(candidates, m)
@@ -192,17 +191,13 @@ def analyse(
             "the stochastic band is unknown for some metric (fewer than two usable "
             "seeds or nothing seeded): those totals are discretisation only, partial"
         )
-    if chosen is None:
-        notes.append(
-            f"no candidate setting has a known total error within the tolerance "
-            f"{tolerance:g} for every metric: no tuned scene is written"
-        )
     return {
         "cost_name": cname,
         "base_cost": base_cost,
         "metrics": per_metric,
         "candidates": candidates,
-        "chosen": chosen,
+        "chosen": None,  # set once a candidate is confirmed by its own runs (study.tune)
+        "confirmations": [],
         "default": default,
         "failed": failed,
         "notes": notes,
@@ -338,3 +333,81 @@ def _front(candidates: list[dict[str, Any]], m: str) -> list[int]:
             front.append(i)
             best = err
     return front
+
+
+def _predicted(result: dict[str, Any], m: str, levels: list[int]) -> float | None:
+    """The one-at-a-time model's value of a setting: the base mean plus each ladder's change
+    from its base level to the setting's level."""
+    value = result["metrics"][m]["reference_value"]
+    for lad, k in zip(result["metrics"][m]["ladders"], levels, strict=True):
+        rows = lad["levels"]
+        here, base = rows[k]["value"], next(r["value"] for r in rows if r["base"])
+        if value is None or here is None or base is None:
+            return None
+        value += here - base
+    return value
+
+
+def confirm(
+    result: dict[str, Any], runs: dict[str, RunResult], index: int, names: list[str]
+) -> dict[str, Any]:
+    """Check candidate ``index`` with its own runs ``names`` (its seeds).
+
+    The ladders are one at a time; a combination of coarse levels can interact (a bed that no
+    longer settles in time). Here the modelled seed band is replaced by the scatter these runs
+    show (Student-t prediction half-width of one run), and the distance of their mean from
+    the one-at-a-time prediction is added as a further band ("interaction"); the setting is
+    confirmed if every run finished and every metric's total is within the tolerance.
+    """
+    cand = result["candidates"][index]
+    cname = result["cost_name"]
+    costs = [_cost(runs.get(n), cname) for n in names]
+    out: dict[str, Any] = {
+        "setting": cand["setting"],
+        "levels": cand["levels"],
+        "runs": names,
+        "failed": [n for n in names if n not in runs or not runs[n].ok],
+        "measured_cost": (sum(costs) / len(costs)) if all(c is not None for c in costs) else None,
+        "metrics": {},
+    }
+    ok = not out["failed"]
+    for m, err in cand["errors"].items():
+        vals = [_value(runs, n, m) for n in names]
+        st = seed_statistics(vals)
+        comps = {k: v for k, v in err["components"].items() if k != "seeds"}
+        measured = _single_run_band(st)
+        if measured is not None:
+            comps["seeds (measured)"] = measured
+        elif "seeds" in err["components"]:
+            comps["seeds"] = err["components"]["seeds"]
+        predicted = _predicted(result, m, cand["levels"])
+        comps["interaction"] = (
+            abs(st.mean - predicted) if st.mean is not None and predicted is not None else None
+        )
+        budget = error_budget(comps)
+        tol = result["metrics"][m]["tolerance_absolute"]
+        within = budget.total is not None and tol is not None and budget.total <= tol
+        ok &= within
+        out["metrics"][m] = {
+            "values": vals,
+            "mean": st.mean,
+            "std": st.std,
+            "predicted": predicted,
+            "components": dict(budget.components),
+            "total": budget.total,
+            "within": within,
+            "note": budget.note,
+        }
+    out["confirmed"] = ok
+    return out
+
+
+def next_candidate(result: dict[str, Any], rejected: set[tuple[int, ...]]) -> int | None:
+    """The cheapest candidate within the tolerance not yet rejected (of equal costs, the
+    coarser)."""
+    ok = [
+        (c["cost"], c["refinement"], i)
+        for i, c in enumerate(result["candidates"])
+        if c["within"] and tuple(c["levels"]) not in rejected
+    ]
+    return min(ok)[2] if ok else None

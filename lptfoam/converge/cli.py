@@ -108,15 +108,14 @@ def _run_and_report(
 ) -> int:
     from rich.console import Console
 
-    from lptfoam.converge.analysis import analyse
     from lptfoam.converge.outputs import write_html, write_json, write_tuned
-    from lptfoam.converge.study import read_runs, run_study
+    from lptfoam.converge.study import tune
     from lptfoam.sweep.backends import SlurmError
     from lptfoam.sweep.sweepdir import SweepBusy
 
     console = Console(highlight=False)
     try:
-        run_study(study, backend, cores, quiet)
+        result = tune(study, backend, cores, tolerance, seeds, quiet)
     except SweepBusy as exc:
         click.echo(str(exc), err=True)
         return EXIT_BUSY
@@ -126,8 +125,6 @@ def _run_and_report(
     except KeyboardInterrupt:
         click.echo("interrupted; run the same command again to resume", err=True)
         return EXIT_INTERRUPTED
-    runs = read_runs(study)
-    result = analyse(study.design, runs, study.metrics, tolerance)
     inputs = {
         "scene": str(study.scene_path),
         "metrics": study.metrics,
@@ -173,6 +170,12 @@ def _print(console: Any, study: Any, result: dict[str, Any], tuned: Path) -> Non
                 else ""
             )
             say(f"    {lad['ladder']}: {e['kind']}{extra}")
+    for c in result["confirmations"]:
+        totals = ", ".join(f"{m} {_g(d['total'])}" for m, d in c["metrics"].items())
+        say(
+            f"  confirm {c['setting']} with {len(c['runs'])} run(s): total error {totals}: "
+            + ("confirmed" if c["confirmed"] else "rejected")
+        )
     for f in result["failed"]:
         say(
             f"  FAILED run {f['run']} ({f['case_id']}): {f['kind']}: {f['message'][:200]} "

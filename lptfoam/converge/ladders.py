@@ -100,6 +100,22 @@ class Design:
             "notes": self.notes,
         }
 
+    def setting_runs(self, levels: list[int], n_seeds: int, tag: str) -> list[str]:
+        """The runs of one candidate setting (a level of every ladder) over ``n_seeds`` seeds
+        (one run where nothing can be seeded), added where the design has none yet."""
+        params = dict(self.base)
+        for lad, k in zip(self.ladders, levels, strict=True):
+            params[lad.axis] = lad.levels[k].value
+        names = []
+        for k in range(n_seeds if "seed" in self.base else 1):
+            p = {**params, **({"seed": self.base["seed"] + k} if "seed" in self.base else {})}
+            name = next((n for n, q in self.runs.items() if q == p), None)
+            if name is None:
+                name = f"{tag}[{k}]"
+                self.runs[name] = p
+            names.append(name)
+        return names
+
     def drop(self, run: str, why: str) -> None:
         """Leave out a run the scene refuses (a level out of a field's range, say)."""
         self.runs.pop(run, None)

@@ -44,9 +44,13 @@ def tuned_scene(
         if default is not None and default.get("cost") and chosen.get("cost")
         else None
     )
-    why_total = "; ".join(
-        f"{m}: total error {e['total']:.3g} <= {result['metrics'][m]['tolerance_absolute']:.3g}"
-        for m, e in chosen["errors"].items()
+    check = next(c for c in result["confirmations"] if c["confirmed"])
+    why_total = (
+        "; ".join(
+            f"{m}: total error {e['total']:.3g} <= {result['metrics'][m]['tolerance_absolute']:.3g}"
+            for m, e in check["metrics"].items()
+        )
+        + f"; confirmed by {len(check['runs'])} run(s) of it"
     )
     comments: dict[tuple[str, str], str] = {}
     for lad in design.ladders:
@@ -219,6 +223,24 @@ def write_html(path: Path, title: str, inputs: dict[str, Any], result: dict[str,
         )
     else:
         h.append("<p><b>No setting within the tolerance</b>: no tuned.toml.</p>")
+    if result["confirmations"]:
+        h.append(
+            "<h2>Confirmation runs</h2><p>The candidates tried, cheapest first, each with "
+            "its own seeds: their measured scatter replaces the modelled seed band and "
+            "their distance from the one-at-a-time prediction is added (interaction).</p>"
+            "<table><tr><th>setting</th><th>runs</th><th>metric</th><th>mean</th>"
+            "<th>predicted</th><th>total error</th><th>verdict</th></tr>"
+        )
+        for c in result["confirmations"]:
+            for m, d in c["metrics"].items():
+                verdict = "confirmed" if c["confirmed"] else ("within" if d["within"] else "out")
+                h.append(
+                    f"<tr><td>{_e(c['setting'])}</td><td>{html.escape(', '.join(c['runs']))}"
+                    f"</td><td>{html.escape(m)}</td><td>{_e(d['mean'])}</td>"
+                    f"<td>{_e(d['predicted'])}</td><td>{_e(d['total'])}</td>"
+                    f"<td>{verdict}</td></tr>"
+                )
+        h.append("</table>")
     if result["failed"]:
         h.append("<h2>Failed runs (left out of every fit)</h2><ul>")
         h += [

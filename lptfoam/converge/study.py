@@ -15,14 +15,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from lptfoam.converge.analysis import RunResult
+from lptfoam.converge.analysis import RunResult, analyse, confirm, next_candidate
 from lptfoam.converge.ladders import Design, build_design, sweep_data
 from lptfoam.converge.metrics import check_metrics, default_metrics, read_metric
 from lptfoam.converge.tomlout import dumps
-from lptfoam.foam.atomic import write_json_atomic
+from lptfoam.foam.atomic import write_json_atomic, write_text_atomic
 
-__all__ = ["Study", "StudyError", "prepare_study", "read_runs", "run_study"]
+__all__ = ["Study", "StudyError", "prepare_study", "read_runs", "run_study", "tune"]
 
+CONFIRM_ROUNDS = 3  #: candidates tried with their own runs before giving up
 SWEEP_FILE = "converge-sweep.toml"
 DESIGN_FILE = "converge-design.json"
 
@@ -45,6 +46,10 @@ class Study:
     sweep_dir: Any
 
 
+def _sweep_name(scene: Any) -> str:
+    return f"converge-{scene.name}"[:60].rstrip("_.-")
+
+
 def _key(params: dict[str, Any], axes: list[str]) -> str:
     return json.dumps({a: params.get(a) for a in axes}, sort_keys=True)
 
@@ -57,7 +62,6 @@ def prepare_study(
     from lptfoam.scene import load_scene
     from lptfoam.sweep.cases import build_cases, build_scene
     from lptfoam.sweep.errors import SweepError
-    from lptfoam.sweep.orchestrate import prepare
     from lptfoam.sweep.spec import parse_sweep
 
     if n_seeds < 2:
@@ -71,8 +75,7 @@ def prepare_study(
         chosen, archetype = default_metrics(scene, plan)
     design = build_design(scene, plan, n_seeds)
     out = Path(out).resolve()
-    name = f"converge-{scene.name}"[:60].rstrip("_.-")
-    data = sweep_data(design, str(scene_path), name, scene)
+    data = sweep_data(design, str(scene_path), _sweep_name(scene), scene)
     sweep = parse_sweep(data, f"converge of {scene_path}", base_dir=out)
     axes = list(sweep.axes)
     runs_by_key = {_key(p, axes): n for n, p in design.runs.items()}
@@ -84,15 +87,75 @@ def prepare_study(
             if run == "base":
                 raise
             design.drop(run, "; ".join(msg for _, msg in err.problems))
-    data = sweep_data(design, str(scene_path), name, scene)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / SWEEP_FILE).write_text(
-        dumps(data, header=f"Written by lptfoam converge for {scene_path}; run by it.")
-    )
-    sweep, sd = prepare(out / SWEEP_FILE, out / "sweep")
-    write_json_atomic(out / DESIGN_FILE, {"metrics": chosen, **design.to_dict()})
     text = scene_path.read_text(encoding="utf-8")
-    return Study(scene_path, text, scene, plan, design, chosen, archetype, out, sweep, sd)
+    study = Study(scene_path, text, scene, plan, design, chosen, archetype, out, sweep, None)
+    _write_sweep(study)
+    return study
+
+
+def _write_sweep(study: Study) -> None:
+    """Write the design's sweep file and prepare its folder (existing runs keep their results:
+    a case's id is a hash of its settings)."""
+    from lptfoam.sweep.orchestrate import prepare
+
+    data = sweep_data(study.design, str(study.scene_path), _sweep_name(study.scene), study.scene)
+    study.out.mkdir(parents=True, exist_ok=True)
+    header = f"Written by lptfoam converge for {study.scene_path}; run by it."
+    write_text_atomic(study.out / SWEEP_FILE, dumps(data, header=header))
+    study.sweep, study.sweep_dir = prepare(study.out / SWEEP_FILE, study.out / "sweep")
+    write_json_atomic(study.out / DESIGN_FILE, {"metrics": study.metrics, **study.design.to_dict()})
+
+
+def tune(
+    study: Study, backend: str, cores: int | None, tolerance: float, n_seeds: int, quiet: bool
+) -> dict[str, Any]:
+    """Run the design, analyse it, then confirm the cheapest candidate within the tolerance
+    with its own runs (its seeds), trying the next one where that fails, up to
+    :data:`CONFIRM_ROUNDS` candidates. Returns the analysis with ``chosen`` set (or None)."""
+    from lptfoam.sweep.errors import SweepError
+
+    run_study(study, backend, cores, quiet)
+    runs = read_runs(study)
+    result = analyse(study.design, runs, study.metrics, tolerance)
+    confirmations: list[dict[str, Any]] = []
+    rejected: set[tuple[int, ...]] = set()
+    chosen = None
+    notes: list[str] = []
+    for r in range(CONFIRM_ROUNDS):
+        i = next_candidate(result, rejected)
+        if i is None:
+            break
+        levels = result["candidates"][i]["levels"]
+        before = set(study.design.runs)
+        names = study.design.setting_runs(levels, n_seeds, f"confirm{r}")
+        if set(study.design.runs) != before:
+            try:
+                _write_sweep(study)
+            except SweepError as err:
+                for n in set(study.design.runs) - before:
+                    study.design.runs.pop(n)
+                _write_sweep(study)
+                notes.append(f"candidate {result['candidates'][i]['setting']} refused by the "
+                             f"scene: {err}")  # fmt: skip
+                rejected.add(tuple(levels))
+                continue
+            run_study(study, backend, cores, quiet)
+            runs = read_runs(study)
+            result = analyse(study.design, runs, study.metrics, tolerance)
+        c = confirm(result, runs, i, names)
+        confirmations.append(c)
+        if c["confirmed"]:
+            chosen = result["candidates"][i]
+            break
+        rejected.add(tuple(levels))
+    if chosen is None:
+        notes.append(
+            f"no candidate setting is within the tolerance {tolerance:g} for every metric "
+            "and confirmed by its own runs: no tuned scene is written"
+        )
+    result.update(chosen=chosen, confirmations=confirmations)
+    result["notes"] += notes
+    return result
 
 
 def run_study(study: Study, backend: str, cores: int | None, quiet: bool = False) -> dict:

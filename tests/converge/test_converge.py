@@ -109,6 +109,8 @@ def test_outputs_and_tuned_scene_runs_unchanged(euler: Path, tmp_path: Path):
     data = json.loads((euler / "converge.json").read_text())
     chosen = data["chosen"]
     assert chosen is not None and chosen["within"]
+    last = data["confirmations"][-1]  # the choice was run again with its own seeds
+    assert last["confirmed"] and last["setting"] == chosen["setting"] and len(last["runs"]) == 2
     html = (euler / "converge.html").read_text()
     assert "<img" in html and "data:image/png;base64," in html and "settling_velocity" in html
     tuned = euler / "tuned.toml"
