@@ -144,7 +144,7 @@ def _time_step_levels(dt: float, write: float) -> tuple[list[float], list[float]
         n = round(n)
         steps = [4 * n, 2 * n, n] + ([max(1, n // 2)] if n >= 2 else [])
         return (
-            [_g(write / s) for s in steps],
+            [dt if s == n else _g(write / s) for s in steps],  # the base level: the plan's own
             [steps[i] / steps[i + 1] for i in range(len(steps) - 1)],
             2,
         )

@@ -1,0 +1,85 @@
+"""The parts of converge that run no solver: the TOML writer, the ladders, metric names."""
+
+from __future__ import annotations
+
+import tomllib
+
+import pytest
+
+from lptfoam.advisor.advise import advise
+from lptfoam.converge.ladders import build_design
+from lptfoam.converge.metrics import MetricError, check_metrics, default_metrics
+from lptfoam.converge.tomlout import dumps
+from lptfoam.scene import bundled_cases, load_scene
+
+BUNDLED = sorted(p for p in bundled_cases().rglob("*.toml"))
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.name)
+def test_toml_writer_round_trips_every_bundled_file(path):
+    data = tomllib.loads(path.read_text())
+    assert tomllib.loads(dumps(data, {("run", "end_time"): "a\ntwo-line comment"})) == data
+
+
+def _design(rel: str, seeds: int = 3):
+    scene = load_scene(bundled_cases() / rel)
+    plan = advise(scene)
+    return scene, plan, build_design(scene, plan, seeds)
+
+
+def test_column_ladders_around_the_plan():
+    scene, plan, d = _design("settling-column.toml")
+    lad = {x.name: x for x in d.ladders}
+    dt = lad["time_step"]
+    assert dt.levels[dt.base].value == plan["time_step"]
+    write = scene.run.write_every
+    for lv in dt.levels:  # every level ends on the write times
+        steps = write / lv.value
+        assert abs(steps - round(steps)) < 1e-6
+    assert dt.ratios[:2] == [2.0, 2.0]
+    ppp = lad["particles_per_parcel"]
+    p0 = plan["particles_per_parcel"]
+    assert [lv.value for lv in ppp.levels] == pytest.approx([p0 / 4, p0, 4 * p0])
+    mesh = lad["mesh"]  # 1 x 1 x 40: only the axis with cells is refined
+    assert [lv.value for lv in mesh.levels] == [[1, 1, 80], [1, 1, 40], [1, 1, 20]]
+    # one base run shared by every ladder, two more seeds, two more levels per ladder
+    assert len(d.runs) == 1 + 2 + 3 + 2 + 2 and d.seeds == ["base", "seed[1]", "seed[2]"]
+    assert {d.runs[s]["seed"] for s in d.seeds} == {1, 2, 3}
+    assert d.pinned["model.integration"] == plan["integration"]
+
+
+def test_imported_mesh_and_unseedable_scenes_say_what_was_not_varied():
+    _, _, d = _design("imported-mesh.toml")
+    assert "mesh" not in [x.name for x in d.ladders]
+    assert any(n.startswith("mesh: not varied (imported mesh") for n in d.notes)
+    _, _, d = _design("aerosol-duct.toml")  # fed through a patch: no random fill
+    assert d.seeds == ["base"] and "seed" not in d.base
+    assert any("stochastic error is not estimated" in n for n in d.notes)
+
+
+def test_setting_runs_reuse_measured_runs():
+    _, _, d = _design("settling-column.toml")
+    base_levels = [x.base for x in d.ladders]
+    assert d.setting_runs(base_levels, 3, "c") == d.seeds  # the base setting: its seeds
+    coarse = list(base_levels)
+    coarse[0] = len(d.ladders[0].levels) - 1
+    names = d.setting_runs(coarse, 3, "c")
+    assert names[0] == d.ladders[0].levels[-1].run and names[1:] == ["c[1]", "c[2]"]
+
+
+def test_archetype_defaults():
+    for rel, want in (
+        ("settling-column.toml", ["bed_height", "alpha_p_max_cell"]),
+        ("aerosol-duct.toml", ["deposited_fraction", "escaped_fraction"]),
+        ("collision-box.toml", ["settling_velocity"]),
+    ):
+        scene = load_scene(bundled_cases() / rel)
+        assert default_metrics(scene, advise(scene))[0] == want, rel
+
+
+def test_metric_names_are_checked():
+    assert check_metrics(["bed_height", "size.d50", "series.mean_velocity[-1][2]"])
+    with pytest.raises(MetricError, match="did you mean deposited_fraction"):
+        check_metrics(["deposited_fractoin"])
+    with pytest.raises(MetricError, match="given twice"):
+        check_metrics(["bed_height", "bed_height"])
