@@ -1,0 +1,171 @@
+"""Calibration and payoff of ``lptfoam converge`` on cases with an analytic reference.
+
+Calibration: for every run of a study whose setting is a candidate (the ladder levels, the
+seeds, the confirmations), the study's estimated total error of that setting against the
+run's true error |value - reference|; printed: the share of runs whose band contains the true
+error (coverage; issue 14's target: at least 90 %) and the ratio of estimated to true error.
+
+* settling particle (tests/converge/settling-particle.toml, Euler and analytical): the
+  settling velocity at T = 0.8 tau_p against the sphereDrag ODE solved with RK4 here;
+* settling column (cases/settling-column.toml): the bed height against V_p / (A alpha_packed)
+  (``bed_height_expected`` of each run's metrics.json).
+
+Payoff (the column, 5 % on the bed height): the measured solver cost of the confirmed tuned
+setting against the plan's default (the mean over the seeds of each), and the tuned runs' bed
+heights against V_p / (A alpha_packed).
+
+    python benchmarks/bench_converge.py [--work DIR] [--cases particle,column] [-j 2]
+
+A study folder that exists is resumed (finished runs are not rerun).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests" / "converge"))
+
+from test_converge import v_reference  # noqa: E402  (the RK4 sphereDrag reference)
+
+from lptfoam.converge.study import prepare_study, tune  # noqa: E402
+
+
+def _study(scene: Path, out: Path, metrics: list[str], tol: float, cores: int) -> tuple:
+    study = prepare_study(scene, out, metrics, 3)
+    result = tune(study, "local", cores, tol, 3, quiet=True)
+    from lptfoam.converge.study import read_runs
+
+    return study, result, read_runs(study)
+
+
+def _run_levels(study: Any) -> dict[str, list[int]]:
+    """Each run's setting as ladder levels (runs that are no candidate are left out)."""
+    d = study.design
+    out: dict[str, list[int]] = {}
+    for name, params in d.runs.items():
+        levels = []
+        for lad in d.ladders:
+            k = next((i for i, lv in enumerate(lad.levels) if lv.value == params[lad.axis]), None)
+            if k is None:
+                break
+            levels.append(k)
+        else:
+            out[name] = levels
+    return out
+
+
+def calibration(label: str, study: Any, result: dict, runs: dict, truth: Any) -> list[dict]:
+    """One row per run: estimated total error of its setting, true error."""
+    metric = study.metrics[0]
+    by_levels = {tuple(c["levels"]): c for c in result["candidates"]}
+    rows = []
+    for name, levels in _run_levels(study).items():
+        r = runs[name]
+        if not r.ok or r.values.get(metric) is None:
+            continue
+        est = by_levels[tuple(levels)]["errors"][metric]["total"]
+        true = abs(r.values[metric] - truth(r))
+        rows.append(
+            {
+                "case": label,
+                "run": name,
+                "estimated": est,
+                "true": true,
+                "covered": est is not None and true <= est,
+            }
+        )
+    return rows
+
+
+def _column_truth(run: Any) -> float:
+    m = json.loads((Path(run.case_path) / "metrics.json").read_text())
+    return float(m["bed_height_expected"])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--work", type=Path, default=None, help="study folders (default: a temp dir)")
+    ap.add_argument("--cases", default="particle,column")
+    ap.add_argument("-j", "--cores", type=int, default=2)
+    args = ap.parse_args()
+    work = args.work or Path(tempfile.mkdtemp(prefix="bench-converge-"))
+    cases = args.cases.split(",")
+    rows: list[dict] = []
+    if "particle" in cases:
+        scene = ROOT / "tests" / "converge" / "settling-particle.toml"
+        for scheme in ("Euler", "analytical"):
+            path = work / f"particle-{scheme}.toml"
+            path.write_text(
+                scene.read_text().replace('integration = "Euler"', f'integration = "{scheme}"')
+            )
+            study, result, runs = _study(path, work / f"particle-{scheme}", [], 0.05, args.cores)
+            v_ref = v_reference(study.scene.run.end_time)
+            rows += calibration(f"particle {scheme}", study, result, runs, lambda r, v=v_ref: v)
+    if "column" in cases:
+        scene = ROOT / "cases" / "settling-column.toml"
+        study, result, runs = _study(scene, work / "column", ["bed_height"], 0.05, args.cores)
+        rows += calibration("column", study, result, runs, _column_truth)
+        _payoff(study, result, runs)
+    print(f"\ncalibration ({len(rows)} runs; work folder {work})")
+    print(f"{'case':<20} {'run':<26} {'estimated':>11} {'true':>11} {'est/true':>9} covered")
+    for r in rows:
+        ratio = r["estimated"] / r["true"] if r["estimated"] is not None and r["true"] else None
+        print(
+            f"{r['case']:<20} {r['run']:<26} {_g(r['estimated']):>11} {_g(r['true']):>11} "
+            f"{_g(ratio):>9} {'yes' if r['covered'] else 'NO'}"
+        )
+    known = [r for r in rows if r["estimated"] is not None]
+    if known:
+        share = sum(r["covered"] for r in known) / len(known)
+        ratios = [r["estimated"] / r["true"] for r in known if r["true"] > 0]
+        print(
+            f"coverage {share:.0%} of {len(known)} runs with a known band "
+            f"({len(rows) - len(known)} without); est/true median "
+            f"{statistics.median(ratios):.3g}, range {min(ratios):.3g}-{max(ratios):.3g}"
+        )
+
+
+def _payoff(study: Any, result: dict, runs: dict) -> None:
+    cname = result["cost_name"]
+
+    def cost(names: list[str]) -> float | None:
+        cs = [runs[n].times.get(cname) for n in names if runs[n].ok]
+        return statistics.mean(cs) if cs and all(c is not None for c in cs) else None
+
+    base = cost(study.design.seeds)
+    print(
+        f"\ncolumn, 5 % on bed_height (cost = {cname}): default {_g(base)} s over "
+        f"{len(study.design.seeds)} seeds"
+    )
+    confirmed = [c for c in result["confirmations"] if c["confirmed"]]
+    for c in result["confirmations"]:
+        print(
+            f"  tried {c['setting']}: {'confirmed' if c['confirmed'] else 'rejected'}, "
+            f"measured cost {_g(cost(c['runs']))} s"
+        )
+    if not confirmed:
+        print("  no tuned setting confirmed")
+        return
+    c = confirmed[0]
+    tuned = cost(c["runs"])
+    print(f"  tuned {c['setting']}: {_g(tuned)} s = {tuned / base:.2f} x the default")
+    for n in c["runs"]:
+        h, exp = runs[n].values["bed_height"], _column_truth(runs[n])
+        print(
+            f"  {n}: bed height {h:.5g} m, V_p/(A alpha_packed) {exp:.5g} m: {(h - exp) / exp:+.2%}"
+        )
+
+
+def _g(v: Any) -> str:
+    return "-" if v is None else f"{v:.3g}"
+
+
+if __name__ == "__main__":
+    main()
