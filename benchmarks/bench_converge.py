@@ -34,14 +34,14 @@ sys.path.insert(0, str(ROOT / "tests" / "converge"))
 
 from test_converge import v_reference  # noqa: E402  (the RK4 sphereDrag reference)
 
-from lptfoam.converge.study import prepare_study, tune  # noqa: E402
+from lptfoam.converge.outputs import write_outputs  # noqa: E402
+from lptfoam.converge.study import prepare_study, read_runs, tune  # noqa: E402
 
 
 def _study(scene: Path, out: Path, metrics: list[str], tol: float, cores: int) -> tuple:
     study = prepare_study(scene, out, metrics, 3)
     result = tune(study, "local", cores, tol, 3, quiet=True)
-    from lptfoam.converge.study import read_runs
-
+    write_outputs(study, result, backend="local", tolerance=tol, seeds=3)
     return study, result, read_runs(study)
 
 

@@ -108,7 +108,7 @@ def _run_and_report(
 ) -> int:
     from rich.console import Console
 
-    from lptfoam.converge.outputs import write_html, write_json, write_tuned
+    from lptfoam.converge.outputs import write_outputs
     from lptfoam.converge.study import tune
     from lptfoam.sweep.backends import SlurmError
     from lptfoam.sweep.sweepdir import SweepBusy
@@ -125,23 +125,7 @@ def _run_and_report(
     except KeyboardInterrupt:
         click.echo("interrupted; run the same command again to resume", err=True)
         return EXIT_INTERRUPTED
-    inputs = {
-        "scene": str(study.scene_path),
-        "metrics": study.metrics,
-        "archetype": study.archetype,
-        "tolerance": tolerance,
-        "seeds": seeds,
-        "backend": backend,
-        "design": study.design.to_dict(),
-    }
-    out = Path(study.out)
-    tuned = out / "tuned.toml"
-    if result["chosen"] is not None:
-        write_tuned(tuned, study.scene_text, study.scene_path, study.design, result)
-    else:
-        tuned.unlink(missing_ok=True)  # an earlier study's choice no longer holds
-    write_json(out / "converge.json", inputs, result)
-    write_html(out / "converge.html", f"Convergence study: {study.scene.name}", inputs, result)
+    tuned = write_outputs(study, result, backend=backend, tolerance=tolerance, seeds=seeds)
     _print(console, study, result, tuned)
     return EXIT_FAILED if result["failed"] or result["chosen"] is None else 0
 

@@ -14,7 +14,29 @@ from lptfoam.converge.ladders import Design
 from lptfoam.converge.tomlout import dumps
 from lptfoam.foam.atomic import write_json_atomic, write_text_atomic
 
-__all__ = ["tuned_scene", "write_html", "write_json", "write_tuned"]
+__all__ = ["tuned_scene", "write_html", "write_json", "write_outputs", "write_tuned"]
+
+
+def write_outputs(study: Any, result: dict[str, Any], **inputs: Any) -> Path:
+    """converge.json, converge.html and (with a confirmed choice) tuned.toml into the study's
+    folder; a tuned.toml of an earlier study is removed when no choice holds now. Returns
+    the path of tuned.toml (which may not exist)."""
+    out = Path(study.out)
+    everything = {
+        "scene": str(study.scene_path),
+        "metrics": study.metrics,
+        "archetype": study.archetype,
+        **inputs,
+        "design": study.design.to_dict(),
+    }
+    tuned = out / "tuned.toml"
+    if result["chosen"] is not None:
+        write_tuned(tuned, study.scene_text, study.scene_path, study.design, result)
+    else:
+        tuned.unlink(missing_ok=True)
+    write_json(out / "converge.json", everything, result)
+    write_html(out / "converge.html", f"Convergence study: {study.scene.name}", everything, result)
+    return tuned
 
 
 def write_json(path: Path, inputs: dict[str, Any], result: dict[str, Any]) -> None:
