@@ -7,8 +7,9 @@ error (coverage; issue 14's target: at least 90 %) and the ratio of estimated to
 
 * settling particle (tests/converge/settling-particle.toml, Euler and analytical): the
   settling velocity at T = 0.8 tau_p against the sphereDrag ODE solved with RK4 here;
-* settling column (cases/settling-column.toml): the bed height against V_p / (A alpha_packed)
-  (``bed_height_expected`` of each run's metrics.json).
+* settling column (cases/settling-column.toml, run to --column-end-time, 1.2 s by default):
+  the bed height against V_p / (A alpha_packed) (``bed_height_expected`` of each run's
+  metrics.json).
 
 Payoff (the column, 5 % on the bed height): the measured solver cost of the confirmed tuned
 setting against the plan's default (the mean over the seeds of each), and the tuned runs' bed
@@ -94,6 +95,13 @@ def main() -> None:
     ap.add_argument("--work", type=Path, default=None, help="study folders (default: a temp dir)")
     ap.add_argument("--cases", default="particle,column")
     ap.add_argument("-j", "--cores", type=int, default=2)
+    ap.add_argument(
+        "--column-end-time",
+        type=float,
+        default=1.2,
+        help="the column's end time [s]: at the bundled 0.6 s whether the bed has settled is "
+        "itself random (docs/converge.md), at 1.2 s every reasonable setting settles",
+    )
     args = ap.parse_args()
     work = args.work or Path(tempfile.mkdtemp(prefix="bench-converge-"))
     cases = args.cases.split(",")
@@ -109,8 +117,12 @@ def main() -> None:
             v_ref = v_reference(study.scene.run.end_time)
             rows += calibration(f"particle {scheme}", study, result, runs, lambda r, v=v_ref: v)
     if "column" in cases:
-        scene = ROOT / "cases" / "settling-column.toml"
-        study, result, runs = _study(scene, work / "column", ["bed_height"], 0.05, args.cores)
+        text = (ROOT / "cases" / "settling-column.toml").read_text()
+        assert "end_time = 0.6\n" in text
+        scene = work / f"column-{args.column_end_time:g}s.toml"
+        scene.write_text(text.replace("end_time = 0.6\n", f"end_time = {args.column_end_time}\n"))
+        out = work / f"column-{args.column_end_time:g}s"
+        study, result, runs = _study(scene, out, ["bed_height"], 0.05, args.cores)
         rows += calibration("column", study, result, runs, _column_truth)
         _payoff(study, result, runs)
     print(f"\ncalibration ({len(rows)} runs; work folder {work})")

@@ -84,6 +84,7 @@ def tuned_scene(
             f"converge: {lad.label} {_fmt(value)} (the plan's {_fmt(base)}); the cheapest "
             f"setting within the tolerance for every metric ({why_total})"
             + (f"; modelled cost {ratio:.2g} x the plan's" if ratio is not None else "")
+            + ("; [model] time_step wins over [run] time_step" if key == "time_step" else "")
         )
     for path, value in design.pinned.items():
         table, key = path.split(".", 1)
@@ -172,8 +173,11 @@ def _figure(result: dict[str, Any], m: str) -> str | None:
                 label=label,
                 zorder=4,
             )
+    from matplotlib.ticker import NullFormatter
+
     ax.set_xscale("log")
     ax.set_yscale("log")
+    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel(f"cost: {result['cost_name'].replace('_', ' ')} [s]")
     ax.set_ylabel(f"estimated total error of {m}")
     ax.set_title(m)
