@@ -3,7 +3,9 @@
 Calibration: for every run of a study whose setting is a candidate (the ladder levels, the
 seeds, the confirmations), the study's estimated total error of that setting against the
 run's true error |value - reference|; printed: the share of runs whose band contains the true
-error (coverage; issue 14's target: at least 90 %) and the ratio of estimated to true error.
+error (coverage; issue 14's target: at least 90 %) and the ratio of estimated to true error,
+separately for the one-at-a-time runs and for the confirmation runs of combinations (whose
+modelled estimate is what the confirmation checks: a rejected one is expected to miss).
 
 * settling particle (tests/converge/settling-particle.toml, Euler and analytical): the
   settling velocity at T = 0.8 tau_p against the sphereDrag ODE solved with RK4 here;
@@ -133,13 +135,19 @@ def main() -> None:
             f"{r['case']:<20} {r['run']:<26} {_g(r['estimated']):>11} {_g(r['true']):>11} "
             f"{_g(ratio):>9} {'yes' if r['covered'] else 'NO'}"
         )
-    known = [r for r in rows if r["estimated"] is not None]
-    if known:
+    for what, keep in (
+        ("one-at-a-time runs (ladders, seeds)", lambda r: not r["run"].startswith("confirm")),
+        ("confirmation runs (modelled combinations)", lambda r: r["run"].startswith("confirm")),
+    ):
+        part = [r for r in rows if keep(r)]
+        known = [r for r in part if r["estimated"] is not None]
+        if not known:
+            continue
         share = sum(r["covered"] for r in known) / len(known)
         ratios = [r["estimated"] / r["true"] for r in known if r["true"] > 0]
         print(
-            f"coverage {share:.0%} of {len(known)} runs with a known band "
-            f"({len(rows) - len(known)} without); est/true median "
+            f"{what}: coverage {share:.0%} of {len(known)} with a known band "
+            f"({len(part) - len(known)} without); est/true median "
             f"{statistics.median(ratios):.3g}, range {min(ratios):.3g}-{max(ratios):.3g}"
         )
 

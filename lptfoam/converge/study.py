@@ -23,7 +23,7 @@ from lptfoam.foam.atomic import write_json_atomic, write_text_atomic
 
 __all__ = ["Study", "StudyError", "prepare_study", "read_runs", "run_study", "tune"]
 
-CONFIRM_ROUNDS = 3  #: candidates tried with their own runs before giving up
+CONFIRM_ROUNDS = 5  #: candidates tried with their own runs before giving up
 SWEEP_FILE = "converge-sweep.toml"
 DESIGN_FILE = "converge-design.json"
 
