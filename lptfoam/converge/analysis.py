@@ -367,7 +367,11 @@ def confirm(
         "levels": cand["levels"],
         "runs": names,
         "failed": [n for n in names if n not in runs or not runs[n].ok],
-        "measured_cost": (sum(costs) / len(costs)) if all(c is not None for c in costs) else None,
+        "measured_cost": (
+            sum(c for c in costs if c is not None) / len(costs)
+            if all(c is not None for c in costs)
+            else None
+        ),
         "metrics": {},
     }
     ok = not out["failed"]

@@ -123,7 +123,7 @@ def _figure(result: dict[str, Any], m: str) -> str | None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from lptfoam.sweep.analysis import _png
+    from lptfoam.sweep.figures import _png
 
     cands = result["candidates"]
     pts = [

@@ -60,8 +60,9 @@ def prepare_study(
     """Plan, design, check and prepare the sweep (raises StudyError, SceneError, SweepError)."""
     from lptfoam.advisor.advise import advise
     from lptfoam.scene import load_scene
-    from lptfoam.sweep.cases import build_cases, build_scene
+    from lptfoam.sweep.cases import build_cases
     from lptfoam.sweep.errors import SweepError
+    from lptfoam.sweep.scenes import build_scene
     from lptfoam.sweep.spec import parse_sweep
 
     if n_seeds < 2:
@@ -160,12 +161,13 @@ def tune(
 
 def run_study(study: Study, backend: str, cores: int | None, quiet: bool = False) -> dict:
     """Run (or resume) the study's sweep; returns the store's status counts."""
-    from lptfoam.sweep.backends import LocalBackend, SlurmBackend
+    from lptfoam.sweep.backends import Backend, LocalBackend, SlurmBackend
     from lptfoam.sweep.orchestrate import run_sweep
     from lptfoam.sweep.view import SweepView
 
     sd = study.sweep_dir
     cases = sd.cases()
+    chosen: Backend
     if backend == "slurm":
         chosen = SlurmBackend(sd, study.sweep.name, study.sweep.slurm, wait=True)
     else:
