@@ -67,13 +67,26 @@ def print_table(outcomes: list[Outcome], console: Any = None) -> None:
                           + (f"{ch.label} ({ch.cost:.1f} s)" if ch else "none"))  # fmt: skip
 
 
+#: the MFiX verification and validation case each check corresponds to, where one exists
+#: (MFiX VVUQ manual, https://mfix.netl.doe.gov/doc/vvuq-manual/main/html/)
+MFIX = {
+    "settling": "DEM06 / PIC01 (settling particle)",
+    "stokes": "DEM06 / PIC01 (settling particle)",
+    "rebound": "DEM02 (bouncing particle)",
+    "soft-sphere": "DEM01 (free fall, wall contact)",
+    "pair-contact": "DEM03 (particle-particle contact)",
+    "oblique-impact": "DEM05 (oblique impact)",
+}
+
+
 def markdown_table(rows: list[Row]) -> str:
-    lines = ["| " + " | ".join(HEADER) + " | setting | reference from |",
-             "|" + "---|" * (len(HEADER) + 2)]  # fmt: skip
+    lines = ["| " + " | ".join(HEADER) + " | setting | reference from | MFiX V&V |",
+             "|" + "---|" * (len(HEADER) + 3)]  # fmt: skip
     for r in rows:
         cells = list(row_cells(r))
         cells[-1] = "pass" if r.passed else "**FAIL**"
-        lines.append("| " + " | ".join(cells + [r.setting, r.reference_source]) + " |")
+        extra = [r.setting, r.reference_source, MFIX.get(r.case, "none")]
+        lines.append("| " + " | ".join(cells + extra) + " |")
     return "\n".join(lines)
 
 
@@ -193,7 +206,24 @@ EXPLAIN = {
         "without them), and explicit packing over-packs the bed. Next: a 3-D column wide "
         "enough for the instability to take its real form, averaged over several seeds. "
         "Against Richardson-Zaki even a perfect run would sit at the edge: the closure itself "
-        "implies a hindered velocity about 10 % below R-Z at Re_t = 78."
+        "implies a hindered velocity about 10 % below R-Z at Re_t = 78. Tried since: that "
+        "3-D column, 8 x 8 cells across (cases/verification/settling-front-gas.toml), over "
+        "fill seeds 1-5: front 0.254 m/s, 95 % interval 0.224-0.284 m/s, so the width does "
+        "not close the gap; a liquid column in the Richardson-Zaki range "
+        "(settling-front-liquid.toml, Re_t = 150) stops progressing in MPPICFoam at t = 0.2 s. "
+        "Next: find why the front lags (the packing model's treatment of the dilute top, the "
+        "averaging of alpha_p across the front) before tuning anything."
+    ),
+    "tangential ratio vs MBF": (
+        "OpenFOAM v1912's wall law is not Mindlin's: a tangential spring k_t = 8 G* sqrt(R "
+        "delta) with no micro-slip, and a Coulomb test that resets the stored displacement to "
+        "zero when the contact slides (friction a saw-tooth from 0 to mu F_n). v1912 matches "
+        "that law, re-derived, to 5e-9 m/s (the check below), so the departure from Maw, "
+        "Barber & Fawcett is OpenFOAM's model, not lptfoam's set-up: +33 % at 5 deg, +16 % at "
+        "10, within 3 % at 15-30, +10 to +22 % at 40-60, within 5 % at 70-85 deg; finer "
+        "contact steps (collisionResolutionSteps up to 48) do not close it. Users who need "
+        "the sticking-to-sliding change of oblique impacts right (MFiX DEM05) should not rely "
+        "on v1912's tangential law; lptfoam cannot change it."
     ),
 }
 
