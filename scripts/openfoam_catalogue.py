@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Regenerate the per-version OpenFOAM catalogues in tests/models from real source trees.
+"""Regenerate the per-version OpenFOAM catalogues (lptfoam/foam/catalogues) from real source trees.
 
 Why: lptfoam writes dictionaries for several OpenFOAM versions of two forks, and which sub-model
 type names exist, and which keywords each type reads without a default, differ between them.
@@ -8,7 +8,8 @@ are read from that version's own source: the selection macros (``makeXxxModelTyp
 ``addToRunTimeSelectionTable``), the ``TypeName`` of each class, the enumerations of names, and
 the dictionary reads in each class and its base classes.
 
-Two files per version, beside ``tests/models/openfoam-v1912-types.json``:
+Two files per version, in ``lptfoam/foam/catalogues/`` (package data: the case writer and
+``lptfoam models`` read them):
 
 * ``openfoam-<version>-types.json``: family -> sorted type names (the format of the v1912 file,
   which was first made by running v1912's solvers with bogus type names);
@@ -43,6 +44,9 @@ from collections import defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # lptfoam from this source tree
+from lptfoam.foam import versions as _lptfoam_versions  # noqa: E402
+
 # ---------------------------------------------------------------------------- versions
 
 
@@ -56,19 +60,9 @@ class VersionSource:
     ref: str  # the tag read
 
 
-ESI_MIRROR = "ZhangYanTJU/OpenFOAM-ESI"  # a GitHub mirror of develop.openfoam.com's openfoam.git
-VERSIONS: tuple[VersionSource, ...] = (
-    # Debian's openfoam 1912.200626 is the patch release of v1912 (the one run-tested here)
-    VersionSource("v1912", "ESI", ESI_MIRROR, "OpenFOAM-v1912.200626"),
-    *(
-        VersionSource(f"v{y}{m}", "ESI", ESI_MIRROR, f"OpenFOAM-v{y}{m}")
-        for y in range(20, 25)
-        for m in ("06", "12")
-    ),
-    *(
-        VersionSource(f"foundation-{n}", "Foundation", f"OpenFOAM/OpenFOAM-{n}", f"version-{n}")
-        for n in (9, 10, 11, 12)
-    ),
+#: the supported versions and their tags are lptfoam's own list (lptfoam/foam/versions.py)
+VERSIONS: tuple[VersionSource, ...] = tuple(
+    VersionSource(v.name, v.fork, v.repository, v.ref) for v in _lptfoam_versions.VERSIONS
 )
 
 # ---------------------------------------------------------------------------- source trees
@@ -1185,7 +1179,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--tree", type=Path, help="a plain source folder instead of a git directory")
     ap.add_argument("--all", action="store_true", help="every version in VERSIONS")
     ap.add_argument("--mirror", type=Path, help="folder of <owner>+<name>/repo git directories")
-    ap.add_argument("-o", "--out", type=Path, default=Path(__file__).parents[1] / "tests/models")
+    ap.add_argument("-o", "--out", type=Path, default=_lptfoam_versions.CATALOGUES)
     args = ap.parse_args(argv)
 
     known = {v.version: v for v in VERSIONS}

@@ -15,13 +15,14 @@ from pathlib import Path
 
 import pytest
 
+from lptfoam.foam.versions import CATALOGUES
 from lptfoam.models import EXCLUDED, REGISTRY, entries
 from lptfoam.models.injection import ConeNozzleInjection
 from lptfoam.models.registry import IMPLIED, covered
 
 HERE = Path(__file__).resolve().parent
-SNAPSHOT = HERE / "openfoam-v1912-types.json"
 REPO = HERE.parents[1]
+SNAPSHOT = CATALOGUES / "openfoam-v1912-types.json"
 
 SLOT_FAMILY = {  # first cell of a reference table row (without backticks) -> catalogue family
     "subModels.particleForces": "forces",

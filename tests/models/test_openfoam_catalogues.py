@@ -20,6 +20,8 @@ from pathlib import Path
 
 import pytest
 
+from lptfoam.foam.versions import CATALOGUES
+
 HERE = Path(__file__).resolve().parent
 SCRIPT = HERE.parents[1] / "scripts" / "openfoam_catalogue.py"
 
@@ -38,7 +40,7 @@ VERSIONS = {v.version: v for v in CAT.VERSIONS}
 
 
 def _load(version: str, kind: str) -> dict:
-    return json.loads((HERE / f"openfoam-{version}-{kind}.json").read_text())
+    return json.loads((CATALOGUES / f"openfoam-{version}-{kind}.json").read_text())
 
 
 def _v1912_tree():
@@ -74,7 +76,7 @@ def test_script_reproduces_the_committed_v1912_catalogue(tmp_path):
     assert fork == "ESI"
     written = CAT.write("v1912", fork, tree, cat, tmp_path, repository)
     for path in written:
-        committed = HERE / path.name
+        committed = CATALOGUES / path.name
         if isinstance(tree, CAT.FolderTree):  # no tag or commit to name: compare the lists
             got, want = json.loads(path.read_text()), json.loads(committed.read_text())
             for meta in ("repository", "tag", "commit", "folder"):
