@@ -18,9 +18,11 @@ from lptfoam.advisor.plan import Plan
 from lptfoam.case.blockmesh import block_mesh, imported_mesh
 from lptfoam.case.collisions import collision_models
 from lptfoam.case.decomposition import simple_split
+from lptfoam.case.dialect import Dialect, check_available, dialect_for
 from lptfoam.case.fields import carrier_fields, precursor_fields
-from lptfoam.case.injections import CLOUD, injection_models
+from lptfoam.case.injections import injection_models
 from lptfoam.case.mppic import mppic_models
+from lptfoam.foam.versions import VERSIONS, Version
 from lptfoam.models import registry
 from lptfoam.models.base import ICO, MPPIC
 from lptfoam.models.forces import DragModel, ForceModel
@@ -39,8 +41,12 @@ class CaseContext:
     def solver(self) -> str:
         return self.variables["solver"]
 
+    @property
+    def dialect(self) -> Dialect:
+        return self.variables["dialect"]
 
-def _turbulence(scene: Scene, solver: str) -> dict[str, Any]:
+
+def _turbulence(scene: Scene, solver: str, dialect: Dialect) -> dict[str, Any]:
     model = scene.fluid.turbulence
     ras = model != "laminar"
     fields = []
@@ -51,9 +57,9 @@ def _turbulence(scene: Scene, solver: str) -> dict[str, Any]:
         "model": model,
         "template": registry.get("turbulence", model).template(),
         "fields": fields,
-        "object": "turbulenceProperties"
+        "object": dialect.turbulence_file
         if solver == ICO
-        else f"turbulenceProperties.{scene.fluid.name}",
+        else f"{dialect.turbulence_file}.{scene.fluid.name}",
     }
 
 
@@ -96,13 +102,33 @@ def _check_solver(solver: str, key: str, entry: dict[str, Any], family: str) -> 
         )
 
 
-def build_context(scene: Scene, plan: Plan, n_procs: int = 1) -> CaseContext:
-    """Assemble template variables from a validated scene and its plan."""
+def _used_types(node: Any) -> list[tuple[str, str]]:
+    """(family, type) of every sub-model entry in the template variables, in order."""
+    out: list[tuple[str, str]] = []
+    if isinstance(node, dict):
+        tpl = node.get("template")
+        if isinstance(tpl, str) and tpl.startswith("submodels/"):
+            family, name = tpl.removeprefix("submodels/").removesuffix(".j2").split("/", 1)
+            out.append((family, name))
+        for value in node.values():
+            out += _used_types(value)
+    elif isinstance(node, list | tuple):
+        for value in node:
+            out += _used_types(value)
+    return out
+
+
+def build_context(
+    scene: Scene, plan: Plan, n_procs: int = 1, version: Version = VERSIONS[0]
+) -> CaseContext:
+    """Assemble template variables from a validated scene and its plan, for OpenFOAM
+    ``version`` (a model that version lacks is :class:`~lptfoam.case.dialect.ModelUnavailable`)."""
+    dialect = dialect_for(version)
     solver = plan["solver"]
     ph = scene.fluid.name
     ico = solver == ICO
     m = scene.model
-    turb = _turbulence(scene, solver)
+    turb = _turbulence(scene, solver, dialect)
     names = (
         {"U": "U", "rho": "rho", "mu": "mu", "phi": "phi", "alpha": "alpha"}
         if ico
@@ -135,6 +161,8 @@ def build_context(scene: Scene, plan: Plan, n_procs: int = 1) -> CaseContext:
     keys = [(names["rho"], "cell"), (names["U"], scheme), (names["mu"], "cell")]
     needs = {n for f in (drag, *extra_forces) for n in type(f).interpolates}
     keys += [(k, scheme) for k in ("DUcDt", "curlUcDt") if k in needs]
+    if not ico and dialect.interpolates_alpha & {type(f).of_type for f in (drag, *extra_forces)}:
+        keys.append((names["alpha"], "cell"))
     interpolation = [
         {"key": k, "type": s, "template": registry.get("interpolation", s).template()}
         for k, s in keys
@@ -144,7 +172,7 @@ def build_context(scene: Scene, plan: Plan, n_procs: int = 1) -> CaseContext:
     collisions = collision_models(scene, plan, solver)
     basis = m.parcel_basis or plan.get("parcel_basis", "fixed")
     injections, positions, zones = injection_models(
-        scene, plan, names, basis, collisions["type"] != "none"
+        scene, plan, names, basis, collisions["type"] != "none", dialect.positions_file
     )
 
     dispersion = registry.get("dispersion", plan.get("dispersion", "none")).template_entry()
@@ -204,7 +232,10 @@ def build_context(scene: Scene, plan: Plan, n_procs: int = 1) -> CaseContext:
         "solver": solver,
         "phase": ph,
         "names": names,
-        "cloud_name": CLOUD,
+        "cloud_name": dialect.cloud_name,
+        "cloud_type": dialect.cloud_type(solver, collisions["type"]),
+        "dialect": dialect,
+        "target": version,
         "packing": mppic["packing"]["type"] if mppic else "none",
         "turbulence": turb,
         "gravity": scene.fluid.gravity,
@@ -215,4 +246,11 @@ def build_context(scene: Scene, plan: Plan, n_procs: int = 1) -> CaseContext:
         "decomposition": {"n": n_procs, "split": split},
         "precursor": precursor,
     }
+    options = [  # choices inside a type that the catalogues list as families of their own
+        (family, inj[key])
+        for inj in injections
+        if inj["type"] == "coneNozzleInjection"
+        for family, key in (("coneNozzleMethod", "method"), ("coneNozzleFlow", "flow"))
+    ]
+    check_available(version, _used_types(variables) + options)
     return CaseContext(variables, carrier_fields(scene, solver, turb), positions)

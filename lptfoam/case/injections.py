@@ -4,6 +4,7 @@ parcel positions of fills and the cell zones a box domain needs for zone injecti
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -58,11 +59,17 @@ class InMesh:
 
 
 def injection_models(
-    scene: Scene, plan: Plan, names: dict[str, str], basis: str, collide: bool
+    scene: Scene,
+    plan: Plan,
+    names: dict[str, str],
+    basis: str,
+    collide: bool,
+    positions_file: Callable[[int], str] = lambda i: f"{CLOUD}Positions{i or ''}",
 ) -> tuple[list[dict[str, Any]], dict[str, np.ndarray], list[tuple[str, Any]]]:
     """The injection entries, the fills' parcel positions (file name -> points) and the
     (zone, box) pairs a box domain cuts into cell zones; each injection gives its own values
-    (:meth:`~lptfoam.models.injection.InjectionModel.case_values`)."""
+    (:meth:`~lptfoam.models.injection.InjectionModel.case_values`). ``positions_file(i)``
+    names the positions file of the ``i``-th injection (the dialect's cloud name)."""
     ppp = float(plan["particles_per_parcel"])
     size = scene.particles.distribution.as_template()
     m_particle = float(parcel_mass(1, scene.particles.mean_diameter, scene.particles.density))
@@ -75,7 +82,7 @@ def injection_models(
             scene=scene, particles_per_parcel=ppp,
             particle_volume=scene.particles.mean_particle_volume, particle_mass=m_particle,
             names=names, collide=collide,
-            positions_file=f"{CLOUD}Positions" if i == 0 else f"{CLOUD}Positions{i}",
+            positions_file=positions_file(i),
             place=functools.partial(_place, scene, i),
         )  # fmt: skip
         injector = inj.case_values(site)

@@ -4,6 +4,10 @@ Every ``{{ expression }}`` passes :func:`lptfoam.foam.formatter.foam_value` (ins
 environment's ``finalize``): a template cannot emit a value that is not a number, a vector or
 an OpenFOAM word. Templates are looked up in lptfoam's own folder, then in the folders of
 ``LPTFOAM_TEMPLATES`` (:func:`template_path`; docs/extending.md).
+
+A dialect (:mod:`lptfoam.case.dialect`) may have a variant of a template: ``X.<variant>.j2``
+beside ``X.j2`` is used instead, for the first of the dialect's ``variants`` that has one, also
+where a template includes ``X.j2``; a template without variants serves every dialect.
 """
 
 from __future__ import annotations
@@ -39,9 +43,31 @@ def template_path() -> list[Path]:
     return [templates_dir(), *(Path(f).expanduser() for f in extra if f.strip())]
 
 
-@lru_cache(maxsize=1)
-def environment() -> jinja2.Environment:
-    return jinja2.Environment(
+class _VariantEnvironment(jinja2.Environment):
+    """An environment that resolves every template name to its dialect variant, if any."""
+
+    variants: tuple[str, ...] = ()
+
+    def variant(self, name: str) -> str:
+        if not self.variants or not name.endswith(".j2"):
+            return name
+        if not hasattr(self, "_known"):
+            assert self.loader is not None
+            self._known = frozenset(self.loader.list_templates())
+        for v in self.variants:
+            candidate = f"{name[:-3]}.{v}.j2"
+            if candidate in self._known:
+                return candidate
+        return name
+
+    def join_path(self, template: str, parent: str) -> str:
+        return self.variant(template)
+
+
+@lru_cache(maxsize=16)
+def environment(variants: tuple[str, ...] = ()) -> _VariantEnvironment:
+    """The environment of one dialect's template ``variants`` (none: the plain templates)."""
+    env = _VariantEnvironment(
         loader=jinja2.FileSystemLoader([str(f) for f in template_path()]),
         undefined=jinja2.StrictUndefined,
         finalize=foam_value,
@@ -50,15 +76,19 @@ def environment() -> jinja2.Environment:
         trim_blocks=False,
         lstrip_blocks=False,
     )
+    env.variants = variants
+    return env
 
 
-def render(template: str, **variables: Any) -> str:
-    """Render one template (path relative to ``templates/``) with ``variables``.
+def render(template: str, variants: tuple[str, ...] = (), **variables: Any) -> str:
+    """Render one template (path relative to ``templates/``) with ``variables``, through the
+    dialect ``variants``.
 
     A template found in no folder of :func:`template_path` (also one a template includes) is
     a ValueError naming it and the folders."""
     try:
-        text = environment().get_template(template).render(**variables)
+        env = environment(variants)
+        text = env.get_template(env.variant(template)).render(**variables)
     except jinja2.TemplateNotFound as err:
         folders = ", ".join(str(f) for f in template_path())
         raise ValueError(

@@ -9,13 +9,16 @@ import stat
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from lptfoam.advisor.plan import Plan
 from lptfoam.case.context import CaseContext, build_context
 from lptfoam.case.positions import format_positions
-from lptfoam.case.render import render
+from lptfoam.case.render import render as render_template
 from lptfoam.foam.casedir import CaseDir
 from lptfoam.foam.meshinfo import copy_mesh
+from lptfoam.foam.versions import VERSIONS, Version
+from lptfoam.models.base import ICO
 from lptfoam.scene import Scene
 
 
@@ -32,26 +35,31 @@ class Case:
     n_procs: int = 1
 
 
-def _header(cls: str, obj: str, location: str) -> str:
-    return render("_header.j2", cls=cls, object=obj, location=location)
+def _header(cls: str, obj: str, location: str, target: Version) -> str:
+    return render_template("_header.j2", cls=cls, object=obj, location=location, target=target)
 
 
 def render_files(ctx: CaseContext) -> dict[str, str]:
-    """Relative path -> text of every file of the case."""
+    """Relative path -> text of every file of the case, in the context's dialect."""
     v = ctx.variables
+    d = ctx.dialect
+
+    def render(template: str, **variables: Any) -> str:  # through the dialect's variants
+        return render_template(template, d.variants, **variables)
+
     files = {
         "system/controlDict": render("system/controlDict.j2", **v),
         "system/fvSchemes": render("system/fvSchemes.j2", **v),
         "system/fvSolution": render("system/fvSolution.j2", **v),
         "constant/g": render("constant/g.j2", **v),
-        "constant/transportProperties": render("constant/transportProperties.j2", **v),
+        f"constant/{d.carrier_file}": render("constant/transportProperties.j2", **v),
         f"constant/{v['turbulence']['object']}": render("constant/turbulenceProperties.j2", **v),
-        f"constant/{v['cloud_name']}Properties": render(
-            "constant/kinematicCloudProperties.j2", **v
-        ),
+        f"constant/{d.cloud_file}": render("constant/kinematicCloudProperties.j2", **v),
         "Allrun": render("Allrun.j2", **v),
         "Allpre": render("Allpre.j2", **v),
     }
+    if d.functions_file == "system/functions" and v["solver"] == ICO:
+        files["system/functions"] = render("system/functions.j2", **v)
     imported = v["mesh"]["imported"]
     if not imported:
         files["system/blockMeshDict"] = render("system/blockMeshDict.j2", **v)
@@ -60,20 +68,18 @@ def render_files(ctx: CaseContext) -> dict[str, str]:
     if v["decomposition"]["n"] > 1:
         files["system/decomposeParDict"] = render("system/decomposeParDict.j2", **v)
     for f in ctx.fields:
-        files[f"0/{f['object']}"] = render("0/field.j2", field=f)
+        files[f"0/{f['object']}"] = render("0/field.j2", field=f, target=v["target"])
     if v.get("precursor"):
         pre = "precursor/"
         files[pre + "system/controlDict"] = render("precursor/controlDict.j2", **v)
         files[pre + "system/fvSchemes"] = render("precursor/fvSchemes.j2", **v)
         files[pre + "system/fvSolution"] = render("precursor/fvSolution.j2", **v)
-        files[pre + "constant/transportProperties"] = render(
-            "precursor/transportProperties.j2", **v
-        )
-        files[pre + "constant/turbulenceProperties"] = render(
+        files[f"{pre}constant/{d.carrier_file}"] = render("precursor/transportProperties.j2", **v)
+        files[f"{pre}constant/{d.turbulence_file}"] = render(
             "precursor/turbulenceProperties.j2", **v
         )
         for f in v["precursor"]["fields"]:
-            files[f"{pre}0/{f['object']}"] = render("0/field.j2", field=f)
+            files[f"{pre}0/{f['object']}"] = render("0/field.j2", field=f, target=v["target"])
     notes = {inj.get("positions_file"): inj.get("covered", 1.0)
              for inj in v["cloud"]["injections"]}  # fmt: skip
     for name, points in ctx.positions.items():
@@ -85,15 +91,21 @@ def render_files(ctx: CaseContext) -> dict[str, str]:
                 "count follows that volume\n"
             )
         files[f"constant/{name}"] = (
-            _header("vectorField", name, "constant") + note + format_positions(points)
+            _header("vectorField", name, "constant", v["target"]) + note + format_positions(points)
         )
     return files
 
 
 def write_case(
-    scene: Scene, plan: Plan, dest: str | Path, *, force: bool = False, n_procs: int = 1
+    scene: Scene,
+    plan: Plan,
+    dest: str | Path,
+    *,
+    force: bool = False,
+    n_procs: int = 1,
+    version: Version = VERSIONS[0],
 ) -> Case:
-    """Render the case for ``scene``/``plan`` into ``dest``.
+    """Render the case for ``scene``/``plan`` into ``dest``, for OpenFOAM ``version``.
 
     Files are written into a temporary sibling folder and moved into place only when complete,
     so a failure never leaves a half-written case. An existing ``dest`` is refused unless
@@ -102,7 +114,7 @@ def write_case(
     dest = Path(dest).resolve()
     if dest.exists() and not force:
         raise CaseExistsError(f"{dest} exists; use --force to replace it")
-    ctx = build_context(scene, plan, n_procs=n_procs)
+    ctx = build_context(scene, plan, n_procs=n_procs, version=version)
     files = render_files(ctx)  # render everything before touching the disk
     dest.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent))

@@ -56,6 +56,11 @@ class Version:
         return self.name if self.fork == ESI else str(self.number)
 
     @property
+    def release(self) -> str | int:
+        """:attr:`label` as a template writes it: a word (``v2312``) or a number (``12``)."""
+        return self.name if self.fork == ESI else self.number
+
+    @property
     def title(self) -> str:
         """``OpenFOAM v2312 (ESI)``."""
         return f"OpenFOAM {self.label} ({self.fork})"
