@@ -49,6 +49,9 @@ class Dialect:
     cloud_types: MappingProxyType = field(default_factory=_frozen)
     solution_active: bool = True  # ``solution { active true; }``
     alpha_max_in_cloud: bool = True  # else fvSolution ``solvers { alpha.<phase> { max } }``
+    #: also for icoUncoupledKinematicParcelFoam, which never reads it: kept in v1912...v2106 so
+    #: that v1912's output stays what it was (harmless)
+    alpha_max_uncoupled: bool = True
     carrier_file: str = "transportProperties"
     continuous_phase_key: str = "continuousPhase"
     viscosity: tuple[str, str] = ("transportModel", "Newtonian")
@@ -102,7 +105,12 @@ class Dialect:
 
 _ESI = Dialect("esi-v1912", "v1912")
 _ESI_2112 = replace(
-    _ESI, name="esi-v2112", first="v2112", variants=("esi-v2112",), ras_model_key="model"
+    _ESI,
+    name="esi-v2112",
+    first="v2112",
+    variants=("esi-v2112",),
+    ras_model_key="model",
+    alpha_max_uncoupled=False,
 )
 _ESI_2306 = replace(
     _ESI_2112, name="esi-v2306", first="v2306", variants=("esi-v2306", "esi-v2112"),
