@@ -95,14 +95,16 @@ def check() -> None:
     console = _console()
     try:
         of = find_openfoam()
+        console.print(
+            f"OpenFOAM {escape(of.version or '?')} ({escape(of.flavour)}) at"
+            f" {escape(str(of.project_dir))}"
+        )
+        for line in _dialect_lines(of.version):
+            console.print(f"  {escape(line)}")
         check_supported(of)
     except OpenFOAMNotFound as err:
         console.print(f"[red]{escape(str(err))}[/red]")
         sys.exit(EXIT_FAILED)
-    console.print(
-        f"OpenFOAM {escape(of.version or '?')} ({escape(of.flavour)}) at"
-        f" {escape(str(of.project_dir))}"
-    )
     console.print(f"  build: {escape(of.build or 'unknown')}")
     for tool in (*SOLVERS, "blockMesh", "decomposePar", "reconstructPar", "foamToVTK", "mpirun"):
         where = of.which(tool)
@@ -111,6 +113,63 @@ def check() -> None:
     _print_ascii_backend(console)
     if not all(of.which(s) for s in SOLVERS):
         sys.exit(EXIT_FAILED)
+
+
+def _dialect_lines(installed: str) -> list[str]:
+    """Which version lptfoam writes for by default (the installed one), its fork and dialect,
+    and how each supported version was tested."""
+    from lptfoam.case.dialect import dialect_for
+    from lptfoam.foam.versions import (
+        RUN_TESTED,
+        VERSIONS,
+        UnsupportedVersion,
+        describe,
+        keywords,
+        parse_version,
+    )
+
+    static = describe([v for v in VERSIONS if not v.run_tested])
+    status = (f"versions: {RUN_TESTED} run-tested; {static} statically checked against their "
+              "source (lptfoam generate --openfoam VERSION)")  # fmt: skip
+    try:
+        v = parse_version(installed)
+    except UnsupportedVersion as err:
+        return [str(err), status]
+    kw = keywords(v)
+    tested = (
+        "run-tested" if v.run_tested
+        else f"statically checked against {kw['tag']} {kw['commit'][:12]}; run-tested: "
+        f"{RUN_TESTED} only"
+    )  # fmt: skip
+    return [f"writes cases for {v.title} with dialect {dialect_for(v).name} ({tested})", status]
+
+
+def _target_version(name: str | None, *, run: bool = False) -> Any:
+    """The version to write for: ``--openfoam``, else the installed one (v1912 without one).
+    Outside the supported range, or (``run``) other than the installed one: exit 2."""
+    from lptfoam.foam.versions import VERSIONS, UnsupportedVersion, parse_version
+    from lptfoam.run.openfoam import OpenFOAMNotFound, find_openfoam
+
+    try:
+        installed: Any = parse_version(find_openfoam(probe=False).version)
+    except (OpenFOAMNotFound, UnsupportedVersion):
+        installed = None
+    if name is None:
+        return installed or VERSIONS[0]
+    try:
+        target = parse_version(name)
+    except UnsupportedVersion as err:
+        click.echo(f"--openfoam: {err}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    if run and target != installed:
+        have = installed.label if installed else "none supported"
+        click.echo(
+            f"--openfoam {name}: cannot run OpenFOAM {target.label} here (installed: {have}); "
+            f"write the case with lptfoam generate --openfoam {name}",
+            err=True,
+        )
+        sys.exit(EXIT_BAD_INPUT)
+    return target
 
 
 def _print_ascii_backend(console: Any) -> None:
@@ -173,13 +232,15 @@ def _print_plan(plan: Any, title: str) -> None:
         console.print(f"[yellow]warning[/yellow] {escape(w.topic)}: {escape(w.message)}")
 
 
-def _generate(scene_path: str, out: str, force: bool, n_procs: int = 1) -> Any:
+def _generate(scene_path: str, out: str, force: bool, n_procs: int = 1,
+              version: Any = None) -> Any:  # fmt: skip
     from lptfoam.case.writer import CaseExistsError, write_case
 
     sc = _load_scene_or_exit(scene_path)
     plan = _advise_or_exit(sc)
     try:
-        case = write_case(sc, plan, out, force=force, n_procs=n_procs)
+        case = write_case(sc, plan, out, force=force, n_procs=n_procs,
+                          **({"version": version} if version else {}))  # fmt: skip
     except CaseExistsError as err:
         click.echo(str(err), err=True)
         sys.exit(EXIT_BAD_INPUT)
@@ -193,10 +254,14 @@ def _generate(scene_path: str, out: str, force: bool, n_procs: int = 1) -> Any:
 @click.argument("scene", type=click.Path(exists=True, dir_okay=False))
 @click.option("-o", "--output", "out", required=True, type=click.Path(), help="Case folder.")
 @click.option("--force", is_flag=True, help="Replace an existing case folder.")
-def generate(scene: str, out: str, force: bool) -> None:
+@click.option("--openfoam", "openfoam", metavar="VERSION", default=None,
+              help="Target: v1912 ... v2412, 9 ... 12 (default: the installed one).")  # fmt: skip
+def generate(scene: str, out: str, force: bool, openfoam: str | None) -> None:
     """Write the OpenFOAM case for SCENE into OUTPUT (with an Allrun)."""
-    _, plan, case = _generate(scene, out, force)
-    click.echo(f"wrote {case.solver} case {case.path} (run it with {case.path}/Allrun)")
+    version = _target_version(openfoam)
+    _, plan, case = _generate(scene, out, force, version=version)
+    click.echo(f"wrote {case.solver} case {case.path} for OpenFOAM {version.label} "
+               f"(run it with {case.path}/Allrun)")  # fmt: skip
 
 
 @main.command()
@@ -216,9 +281,12 @@ def generate(scene: str, out: str, force: bool) -> None:
               help="Stop when collisions need more sub-cycles per step (0: no limit).")  # fmt: skip
 @click.option("--strict", is_flag=True,
               help="Also fail (exit 1) on a warning (an Euler step 1-10 tau_p long).")  # fmt: skip
+@click.option("--openfoam", "openfoam", metavar="VERSION", default=None,
+              help="Target version; only the installed one runs (others: generate).")  # fmt: skip
 def run(target: str, out: str | None, force: bool, timeout: float | None,
         stall_timeout: float, no_report: bool, n_procs: int, resume: bool,
-        courant_limit: float, max_subcycles: int, strict: bool) -> None:  # fmt: skip
+        courant_limit: float, max_subcycles: int, strict: bool,
+        openfoam: str | None) -> None:  # fmt: skip
     """Generate (for a scene file), run and report TARGET (a scene file or a case folder).
 
     TARGET may be any OpenFOAM case (a tutorial, a hand-made case): lptfoam runs its mesh and
@@ -230,6 +298,7 @@ def run(target: str, out: str | None, force: bool, timeout: float | None,
     is refused. Exit codes: 0 success, 1 failed run (with --strict also a run with warnings),
     2 bad input, 130 interrupted.
     """
+    version = _target_version(openfoam, run=True)
     path = Path(target)
     if path.is_file():
         if not out:
@@ -242,7 +311,7 @@ def run(target: str, out: str | None, force: bool, timeout: float | None,
             if timeout is None:
                 timeout = _load_scene_or_exit(target).run.timeout
         else:
-            sc, plan, case = _generate(target, out, force, n_procs)
+            sc, plan, case = _generate(target, out, force, n_procs, version)
             case_dir = case.path
             timeout = timeout if timeout is not None else sc.run.timeout
     else:

@@ -7,8 +7,9 @@ every difference is written once; the templates read it as ``dialect``. A sub-mo
 changes (a size distribution in ESI v2112+ or Foundation 11+, Foundation's coneInjection) has a
 template variant ``submodels/<family>/<type>.<variant>.j2``, found through :attr:`variants`.
 
-Which types a version has is not written here: it comes from that version's catalogue
-(:mod:`lptfoam.foam.versions`), generated from its source.
+Which types a version has, and the types renamed between versions, are not written here: they
+are facts of the versions (:mod:`lptfoam.foam.versions`), the types from each version's
+catalogue, generated from its source.
 """
 
 from __future__ import annotations
@@ -17,7 +18,15 @@ from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any
 
-from lptfoam.foam.versions import FOUNDATION, VERSIONS, Version, parse_version, types
+from lptfoam.foam.versions import (
+    FOUNDATION,
+    VERSIONS,
+    Version,
+    has_type,
+    parse_version,
+    types,
+    written_as,
+)
 from lptfoam.models.base import DPM, ICO, MPPIC
 
 __all__ = ["DIALECTS", "Dialect", "ModelUnavailable", "check_available", "dialect_for"]
@@ -63,9 +72,6 @@ class Dialect:
     size_exponent: bool = False  # Foundation 11+ distributions read ``Q`` (0: by number)
     #: the force types that interpolate the carrier's volume fraction (needs alpha.<phase>)
     interpolates_alpha: frozenset[str] = frozenset()
-    #: type lptfoam writes -> (family, type) the version calls it (names unique across the
-    #: families renamed)
-    renames: MappingProxyType = field(default_factory=_frozen)
     decomposer_key: str = "method"
     decomposition_coeffs: str = "coeffs"
     precursor_application: tuple[tuple[str, str], ...] = (("application", "simpleFoam"),)
@@ -94,10 +100,6 @@ class Dialect:
             return self.cloud_types["MPPIC"]
         return self.cloud_types["colliding" if collisions != "none" else "plain"]
 
-    def type_name(self, family: str, of_type: str) -> str:
-        """The name the version gives lptfoam's ``of_type`` (a type renamed between versions)."""
-        return self.renames.get(of_type, (family, of_type))[1]
-
     def positions_file(self, i: int) -> str:
         """The positions file of the ``i``-th injection (in ``constant/``)."""
         return f"{self.cloud_name}Positions" if i == 0 else f"{self.cloud_name}Positions{i}"
@@ -112,10 +114,7 @@ _ESI_2112 = replace(
     ras_model_key="model",
     alpha_max_uncoupled=False,
 )
-_ESI_2306 = replace(
-    _ESI_2112, name="esi-v2306", first="v2306", variants=("esi-v2306", "esi-v2112"),
-    renames=_frozen(**{"patchPostProcessing": ("cloudFunction", "particlePostProcessing")}),
-)  # fmt: skip
+_ESI_2306 = replace(_ESI_2112, name="esi-v2306", first="v2306", variants=("esi-v2306", "esi-v2112"))
 _F9 = Dialect(
     "foundation-9", "foundation-9", fork=FOUNDATION, variants=("foundation",),
     applications=_frozen(**{MPPIC: (("application", "denseParticleFoam"),),
@@ -141,15 +140,12 @@ _F11 = replace(
               ("subSolver", "incompressibleFluid")),
     }),
     uncoupled_density_key="rho", mass_total=False, size_exponent=True,
-    renames=_frozen(**{"fixed": ("uniformParcelSize", "nParticle")}),
     precursor_application=(("application", "foamRun"), ("solver", "incompressibleFluid")),
     functions_file="system/controlDict",
 )  # fmt: skip
 _F12 = replace(
     _F11, name="foundation-12", first="foundation-12",
     variants=("foundation-12", "foundation-11", "foundation"),
-    renames=_frozen(**{"fixed": ("uniformParcelSize", "nParticle"),
-                       "voidFraction": ("cloudFunction", "volumeFraction")}),
     functions_file="system/functions",
 )  # fmt: skip
 
@@ -168,24 +164,17 @@ def dialect_for(version: Version | str) -> Dialect:
     return [d for d in same_fork if order.index(d.first) <= order.index(v.name)][-1]
 
 
-def _ever_listed(family: str) -> frozenset[str]:
-    """Every type name of ``family`` in any supported version's catalogue."""
-    return frozenset(n for v in VERSIONS for n in types(v).get(family, ()))
-
-
 def check_available(version: Version, used: list[tuple[str, str]]) -> None:
-    """Refuse the first (family, type) that ``version`` does not have, after its renames.
+    """Refuse the first (family, type) that ``version`` does not have, under its name there.
 
     A type no version's catalogue lists (a sub-model defined outside lptfoam, a family the
     catalogues do not cover) cannot be judged and passes."""
-    dialect = dialect_for(version)
-    catalogue = types(version)
     for family, of_type in used:
-        fam, name = dialect.renames.get(of_type, (family, of_type))
-        if name not in _ever_listed(fam) or name in catalogue.get(fam, ()):
+        if has_type(version, family, of_type) is not False:
             continue
+        fam, name = written_as(version, family, of_type)
         shown = f"{name} (lptfoam's {of_type})" if name != of_type else of_type
-        have = ", ".join(catalogue.get(fam, ())) or "none"
+        have = ", ".join(types(version).get(fam, ())) or "none"
         raise ModelUnavailable(
             f"{family} {shown} is not available in OpenFOAM {version.label}; available: {have}"
         )

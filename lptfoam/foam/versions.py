@@ -20,8 +20,9 @@ from pathlib import Path
 from typing import Any
 
 __all__ = [
-    "CATALOGUES", "ESI", "FOUNDATION", "RUN_TESTED", "VERSIONS", "UnsupportedVersion",
-    "Version", "keywords", "parse_version", "supported_line", "types",
+    "CATALOGUES", "ESI", "FOUNDATION", "RENAMED", "RUN_TESTED", "VERSIONS", "UnsupportedVersion",
+    "Version", "describe", "has_type", "keywords", "parse_version", "supported_line", "types",
+    "written_as",
 ]  # fmt: skip
 
 ESI = "ESI"
@@ -77,6 +78,10 @@ class Version:
         repository is not on GitHub; this copy of it keeps every release tag)."""
         return ESI_SOURCES if self.fork == ESI else f"OpenFOAM/OpenFOAM-{self.number}"
 
+    def type_name(self, family: str, of_type: str) -> str:
+        """The name this version gives lptfoam's ``of_type`` (see :data:`RENAMED`)."""
+        return written_as(self, family, of_type)[1]
+
     @property
     def run_tested(self) -> bool:
         return self.name == RUN_TESTED
@@ -117,6 +122,56 @@ def parse_version(text: str) -> Version:
             f"OpenFOAM {text.strip() or '(empty)'} is not supported; supported: {supported_line()}"
         )
     return _BY_NAME[name]
+
+
+def describe(versions: list[Version]) -> str:
+    """``versions`` in short: ``all``, or runs per fork (``v1912-v2212, 9-12``)."""
+    if len(versions) == len(VERSIONS):
+        return "all"
+    if not versions:
+        return "none"
+    runs: list[list[Version]] = []
+    for v in VERSIONS:
+        if v not in versions:
+            if runs and runs[-1]:
+                runs.append([])
+            continue
+        if not runs or (runs[-1] and runs[-1][-1].fork != v.fork):
+            runs.append([])
+        runs[-1].append(v)
+    parts = [r[0].label if len(r) == 1 else f"{r[0].label}-{r[-1].label}" for r in runs if r]
+    return ", ".join(parts)
+
+
+#: lptfoam's type -> (the first version of the fork that renamed it, the new family and type):
+#: the same model under another name, written as that name from then on
+RENAMED: dict[str, tuple[str, tuple[str, str]]] = {
+    # commit 2eb2de5f8e "ParticlePostProcessing: refactor PatchPostProcessing function object"
+    "patchPostProcessing": ("v2306", ("cloudFunction", "particlePostProcessing")),
+    # commit 31b096f63d "CloudFunctionObjects/VolumeFraction: Replacement for VoidFraction"
+    "voidFraction": ("foundation-12", ("cloudFunction", "volumeFraction")),
+    # a fixed number per parcel: uniformParcelSize nParticle (InjectionModel.C@version-11)
+    "fixed": ("foundation-11", ("uniformParcelSize", "nParticle")),
+}
+
+
+def written_as(version: Version, family: str, of_type: str) -> tuple[str, str]:
+    """(family, type) under which ``version`` knows lptfoam's ``of_type``."""
+    if of_type in RENAMED:
+        first, new = RENAMED[of_type]
+        start = _BY_NAME[first]
+        if start.fork == version.fork and version.number >= start.number:
+            return new
+    return family, of_type
+
+
+def has_type(version: Version, family: str, of_type: str) -> bool | None:
+    """Whether ``version`` has lptfoam's ``of_type`` (under its name there); None when no
+    version's catalogue lists that type (a sub-model defined outside lptfoam)."""
+    fam, name = written_as(version, family, of_type)
+    if not any(name in types(v).get(fam, ()) for v in VERSIONS):
+        return None
+    return name in types(version).get(fam, ())
 
 
 @cache

@@ -14,7 +14,14 @@ import click
 
 def catalogue_dict(family: str | None = None) -> dict[str, Any]:
     """The catalogue as plain data (what ``--json`` prints)."""
+    from lptfoam.foam.versions import VERSIONS, describe, has_type
     from lptfoam.models.registry import EXCLUDED, FAMILIES, REGISTRY
+
+    def versions(family: str, of_type: str) -> str:
+        """The OpenFOAM versions that have the type, from their catalogues ("?": none lists
+        it, a type defined outside lptfoam)."""
+        have = [v for v in VERSIONS if has_type(v, family, of_type)]
+        return describe(have) if have else "?"
 
     out: dict[str, Any] = {"families": [], "excluded": []}
     for name, fam in FAMILIES.items():
@@ -25,6 +32,7 @@ def catalogue_dict(family: str | None = None) -> dict[str, Any]:
             "types": [
                 {
                     "type": t, "summary": cls.summary, "solvers": sorted(cls.solvers),
+                    "openfoam": versions(name, t),
                     "template": cls.template(),
                     "parameters": [p.__dict__ for p in cls.parameters()],
                 }
@@ -84,7 +92,8 @@ def models(family: str | None, as_json: bool) -> None:
             solvers = ", ".join(s.replace("icoUncoupledKinematicParcelFoam", "icoUncoupled")
                                 for s in t["solvers"])  # fmt: skip
             console.print(
-                f"  [cyan]{t['type']}[/cyan]  {escape(t['summary'])}  [dim]({solvers})[/dim]"
+                f"  [cyan]{t['type']}[/cyan]  {escape(t['summary'])}  [dim]({solvers}; "
+                f"OpenFOAM {escape(t['openfoam'])})[/dim]"
             )
             if not t["parameters"]:
                 continue
