@@ -9,6 +9,7 @@ particle count that is not positive). No mass is ever computed from such a cloud
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -19,7 +20,7 @@ from lptfoam.foam.dictionary import read_value
 from lptfoam.foam.polymesh import Mesh, read_mesh
 from lptfoam.foam.stream import FoamReadError
 from lptfoam.results.fields import read_internal_field
-from lptfoam.results.lagrangian import list_cloud_fields, read_cloud
+from lptfoam.results.lagrangian import Tets, case_tets, list_cloud_fields, read_cloud
 
 CLOUD_FIELDS = ("d", "U", "nParticle", "rho", "age")
 #: cloud fields that must be positive for a parcel's mass to mean anything
@@ -64,16 +65,34 @@ class Results:
         return np.array([s.time for s in self.snapshots])
 
 
+#: where each fork names the continuous phase: ESI transportProperties ``continuousPhase``;
+#: Foundation 9 transportProperties, 10 on physicalProperties, ``continuousPhaseName``
+_PHASE_ENTRIES = (("transportProperties", "continuousPhase"),
+                  ("transportProperties", "continuousPhaseName"),
+                  ("physicalProperties", "continuousPhaseName"))  # fmt: skip
+
+
 def detect_phase(case: Path) -> str | None:
-    """The continuous phase name from transportProperties (``None`` for single-phase cases)."""
-    tp = case / "constant" / "transportProperties"
-    if not tp.exists():
-        return None
-    try:
-        value = read_value(tp, "continuousPhase")
-    except Exception:  # no such entry, or a dictionary foamlib cannot parse: no phase
-        return None
-    return str(value) if value else None
+    """The continuous phase name (``None`` for single-phase cases)."""
+    for name, key in _PHASE_ENTRIES:
+        path = case / "constant" / name
+        if not path.exists():
+            continue
+        try:
+            value = read_value(path, key)
+        except Exception:  # no such entry, or a dictionary foamlib cannot parse
+            continue
+        if value:
+            return str(value)
+    return None
+
+
+def detect_cloud(case: Path) -> str:
+    """The cloud's name: ESI's solvers default to ``kinematicCloud``, Foundation's to
+    ``cloud`` (``constant/cloudProperties``, ``parcelCloudList.C@version-12``)."""
+    if (case / "constant" / "kinematicCloudProperties").exists():
+        return "kinematicCloud"
+    return "cloud" if (case / "constant" / "cloudProperties").exists() else "kinematicCloud"
 
 
 def _rho0(case: Path, cloud: str) -> float | None:
@@ -109,7 +128,7 @@ def _checked(cdir: Path, cloud: dict, rho0: float | None) -> dict[str, np.ndarra
 
 
 def _snapshot(case: Path, t: float, name: str, cloud: str, rho0: float | None,
-              names: list[str], n_cells: int | None) -> Snapshot:  # fmt: skip
+              names: list[str], n_cells: int | None, tets: Tets) -> Snapshot:  # fmt: skip
     tdir = case / name
     snap = Snapshot(t, name)
     cdir = tdir / "lagrangian" / cloud
@@ -117,7 +136,7 @@ def _snapshot(case: Path, t: float, name: str, cloud: str, rho0: float | None,
         available = set(list_cloud_fields(cdir))
         want = [f for f in (*CLOUD_FIELDS, "positions") if f in available]
         if "positions" in want:
-            snap.cloud = _checked(cdir, read_cloud(tdir, cloud, fields=want), rho0)
+            snap.cloud = _checked(cdir, read_cloud(tdir, cloud, fields=want, tets=tets), rho0)
     for fname in names:
         path = tdir / fname
         if path.exists():
@@ -129,10 +148,12 @@ def _snapshot(case: Path, t: float, name: str, cloud: str, rho0: float | None,
     return snap
 
 
-def load_results(case: str | Path, cloud: str = "kinematicCloud") -> Results:
-    """Read every time directory of ``case`` (serial layout); the ones that cannot be used
-    are skipped and named in :attr:`Results.warnings`."""
+def load_results(case: str | Path, cloud: str | None = None) -> Results:
+    """Read every time directory of ``case`` (serial layout; ESI or Foundation); the ones
+    that cannot be used are skipped and named in :attr:`Results.warnings`. ``cloud``: the
+    cloud's name (default: :func:`detect_cloud`)."""
     case = Path(case)
+    cloud = cloud or detect_cloud(case)
     warnings: list[str] = []
     mesh = None
     if (case / "constant" / "polyMesh" / "owner").exists():
@@ -146,9 +167,10 @@ def load_results(case: str | Path, cloud: str = "kinematicCloud") -> Results:
     names += [f"{cloud}:UTrans", f"{cloud}:UCoeff"]
     n_cells = mesh.n_cells if mesh is not None else None
     snaps = []
+    tets = functools.cache(lambda: case_tets(case))  # made once, if a cloud is barycentric
     for t, name in CaseDir(case).times():
         try:
-            snaps.append(_snapshot(case, t, name, cloud, rho0, names, n_cells))
+            snaps.append(_snapshot(case, t, name, cloud, rho0, names, n_cells, tets))
         except READ_ERRORS as err:  # Unusable is a ValueError
             warnings.append(f"time {name} skipped: {err}")
     return Results(case, mesh, snaps, phase, cloud, warnings)

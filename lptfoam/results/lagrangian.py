@@ -1,4 +1,4 @@
-"""Lagrangian cloud files written by OpenFOAM v1912 (MPPICFoam, DPMFoam, ...).
+"""Lagrangian cloud files written by OpenFOAM (MPPICFoam, DPMFoam, denseParticleFoam, ...).
 
 A time directory ``<t>/lagrangian/<cloud>/`` holds one file per parcel property:
 
@@ -6,6 +6,10 @@ A time directory ``<t>/lagrangian/<cloud>/`` holds one file per parcel property:
   :func:`read_cloud_field` gives ``(N,)`` / ``(N, 3)`` float64 or ``(N,)`` int32;
 * ``positions`` (``Cloud<...>``, Cartesian ``(x y z) celli``) -> :func:`read_positions`;
 * ``coordinates`` (barycentric ``(a b c d) celli tetFacei tetPti``) -> :func:`read_barycentric`;
+* Foundation (9 on) writes only those barycentric records, into a file named ``positions``
+  (``IOPosition.C@version-12``): :func:`read_cloud_places` tells the two kinds of ``positions``
+  apart by their records, and :func:`read_cloud` turns barycentric ones into x, y, z with the
+  mesh (:mod:`lptfoam.foam.barycentric`; serial cases);
 * DPMFoam collision records ``collisionRecords*`` (``labelFieldField``/``vectorFieldField`` in
   ASCII, ``...CompactField`` in binary) -> :class:`RaggedField` (offsets + flat values).
 
@@ -16,13 +20,14 @@ A time directory ``<t>/lagrangian/<cloud>/`` holds one file per parcel property:
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from lptfoam.foam.asciilist import ParseFailed, _np_numbers
+from lptfoam.foam.barycentric import TetDecomposition
 from lptfoam.foam.casedir import CaseDir
 from lptfoam.foam.lists import NCOMP, FoamFileReader, to_label
 from lptfoam.foam.records import CloudReader
@@ -33,6 +38,7 @@ __all__ = [
     "read_cloud_field",
     "read_positions",
     "read_barycentric",
+    "read_cloud_places",
     "list_clouds",
     "list_cloud_fields",
     "read_cloud",
@@ -249,6 +255,35 @@ def read_barycentric(
     return tuple(np.ascontiguousarray(a) for a in out) if contiguous else out
 
 
+def read_cloud_places(path: str | Path) -> tuple[str, tuple[np.ndarray, ...]]:
+    """A ``positions`` file of either fork, told apart by the shape of its records.
+
+    ESI's Cartesian ``(x y z) celli`` -> ``("cartesian", (xyz, cell))``; Foundation's
+    barycentric ``(a b c d) celli tetFacei tetPti`` (the records of ESI's ``coordinates``) ->
+    ``("barycentric", (coords, cell, tetFace, tetPt))``. A record of neither shape fails on the
+    Cartesian reading, whose error is raised. An empty list reads as Cartesian.
+    """
+    try:
+        s, lab = _read_cloud_records(path, "positions", 3, 1)
+        return "cartesian", (s, lab[:, 0])
+    except FoamReadError as cartesian:
+        try:
+            s, lab = _read_cloud_records(path, "positions", 4, 3)
+        except FoamReadError:
+            raise cartesian from None
+        return "barycentric", (s, lab[:, 0], lab[:, 1], lab[:, 2])
+
+
+def case_tets(case: str | Path) -> TetDecomposition:
+    """The tet decomposition of a serial case's static mesh (for barycentric records)."""
+    from lptfoam.foam.polymesh import read_mesh
+
+    m = read_mesh(case)
+    return TetDecomposition(
+        m.points, m.face_offsets, m.face_points, m.owner, m.neighbour, m.cell_centres
+    )
+
+
 # --------------------------------------------------------------------------------------------
 # directories
 # --------------------------------------------------------------------------------------------
@@ -280,7 +315,20 @@ def _is_ragged(path: Path) -> bool:
     return kind in ("nested", "compact")
 
 
-def _read_cloud_dir(cdir: Path, fields: Iterable[str] | None) -> dict[str, object]:
+#: the mesh's tet decomposition, made when a cloud's positions are barycentric (None: none)
+Tets = Callable[[], TetDecomposition] | None
+
+
+def _no_tets() -> TetDecomposition:
+    raise FoamReadError(
+        "processor*", "barycentric positions (Foundation layout) of a decomposed case: the "
+        "processor boundaries' tets are not known here; run reconstructPar first",
+    )  # fmt: skip
+
+
+def _read_cloud_dir(
+    cdir: Path, fields: Iterable[str] | None, tets: Tets = None
+) -> dict[str, object]:
     available = list_cloud_fields(cdir)
     if fields is None:
         want = [f for f in available if f not in CLOUD_FILES and not _is_ragged(cdir / f)]
@@ -294,13 +342,29 @@ def _read_cloud_dir(cdir: Path, fields: Iterable[str] | None) -> dict[str, objec
         missing = [f for f in want if f not in available]
         if with_pos and "positions" not in available:
             missing.append("positions")
-        if with_bary and "coordinates" not in available:
+        if with_bary and "coordinates" not in available and "positions" not in available:
             missing.append("coordinates")
         if missing:
             raise FileNotFoundError(
                 f"{cdir}: no {', '.join(missing)} (available: {', '.join(available)})"
             )
     out: dict[str, object] = {}
+    if (with_pos or with_bary) and "coordinates" not in available and "positions" in available:
+        kind, places = read_cloud_places(cdir / "positions")
+        if kind == "cartesian" and with_bary:
+            raise FileNotFoundError(f"{cdir}: no coordinates (available: {', '.join(available)})")
+        if kind == "barycentric":  # Foundation: the positions file holds barycentric records
+            c, cell, tf, tp = places
+            if with_pos:
+                mesh = tets() if tets is not None else case_tets(cdir.parents[2])
+                out["positions"] = mesh.positions(c, cell, tf, tp)
+            out["cell"] = cell
+            if with_bary:
+                out["coordinates"], out["tetFace"], out["tetPt"] = c, tf, tp
+            with_pos = with_bary = False
+        else:
+            out["positions"], out["cell"] = places
+            with_pos = False
     if with_pos:
         out["positions"], out["cell"] = read_positions(cdir / "positions")
     if with_bary:
@@ -328,6 +392,7 @@ def read_cloud(
     cloud: str = "kinematicCloud",
     fields: Iterable[str] | None = None,
     decomposed: bool | None = None,
+    tets: Tets = None,
 ) -> dict[str, object]:
     """Read a cloud of one time directory into ``{name: array}``.
 
@@ -341,6 +406,8 @@ def read_cloud(
       ``<case>/processor*/<time>`` exist, the processor pieces are concatenated in processor
       order (``decomposed=None``, the default); ``decomposed=True`` forces that, ``False``
       forbids it.
+    * Foundation's barycentric ``positions`` become x, y, z through the case's mesh (``tets``
+      gives its decomposition, made once by a caller reading many times; default: read here).
     """
     tdir = Path(time_dir)
     cdir = tdir / "lagrangian" / cloud
@@ -351,7 +418,7 @@ def read_cloud(
     if not cdir.is_dir():
         clouds = list_clouds(tdir)
         raise FileNotFoundError(f"no cloud {cloud!r} in {tdir} (clouds there: {clouds or 'none'})")
-    return _read_cloud_dir(cdir, fields)
+    return _read_cloud_dir(cdir, fields, tets)
 
 
 def read_cloud_decomposed(
@@ -377,7 +444,7 @@ def read_cloud_decomposed(
         cdir = p / time_name / "lagrangian" / cloud
         if not cdir.is_dir():
             continue
-        d = _read_cloud_dir(cdir, fields)
+        d = _read_cloud_dir(cdir, fields, _no_tets)
         if names is None:
             names = list(d)
             fields = names  # the same files from every processor
