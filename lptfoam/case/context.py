@@ -253,4 +253,7 @@ def build_context(
         for family, key in (("coneNozzleMethod", "method"), ("coneNozzleFlow", "flow"))
     ]
     check_available(version, _used_types(variables) + options)
-    return CaseContext(variables, carrier_fields(scene, solver, turb), positions)
+    fields = carrier_fields(scene, solver, turb)
+    if ico and dialect.uncoupled_pressure:  # the precursor's kinematic p fits the frozen flow
+        fields += [f for f in precursor_fields(scene) if f["object"] == "p"]
+    return CaseContext(variables, fields, positions)

@@ -77,6 +77,9 @@ class Dialect:
     precursor_application: tuple[tuple[str, str], ...] = (("application", "simpleFoam"),)
     #: where the uncoupled cloud's ``clouds`` function object goes (Foundation 11+)
     functions_file: str = ""
+    #: the uncoupled cloud's frozen carrier needs ``0/p`` (Foundation 11+: the functions
+    #: solver constructs incompressibleFluid, which reads p, incompressibleFluid.C@version-11)
+    uncoupled_pressure: bool = False
     debian_default: bool = True  # Allrun defaults WM_PROJECT_DIR to Debian's package
 
     # ------------------------------------------------------------------ lookups
@@ -141,7 +144,7 @@ _F11 = replace(
     }),
     uncoupled_density_key="rho", mass_total=False, size_exponent=True,
     precursor_application=(("application", "foamRun"), ("solver", "incompressibleFluid")),
-    functions_file="system/controlDict",
+    functions_file="system/controlDict", uncoupled_pressure=True,
 )  # fmt: skip
 _F12 = replace(
     _F11, name="foundation-12", first="foundation-12",

@@ -275,6 +275,10 @@ def check_files(version: Version, files: Mapping[str, str]) -> Checker:
         ]
         if not any(where):
             c.bad(app, f"the solver reads {key!r}, written nowhere")
+    if "incompressibleFluid" in (app, parsed["system/controlDict"].get("subSolver")):
+        for name in ("p", "U"):  # MUST_READ in incompressibleFluid.C@version-11, -12
+            if f"0/{name}" not in parsed:
+                c.bad("0", f"incompressibleFluid reads 0/{name}, which is missing")
     turb = [r for r in parsed if r.startswith(f"constant/{turbulence_file(version)}")]
     if not turb:
         c.bad("constant", f"no {turbulence_file(version)} file")
