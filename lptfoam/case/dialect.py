@@ -14,6 +14,7 @@ catalogue, generated from its source.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any
@@ -70,6 +71,10 @@ class Dialect:
     patch_key: str = "patch"  # of patchInjection, patchFlowRateInjection
     mass_total: bool = True  # ``massTotal`` beside ``parcelBasisType`` (Foundation 11+: no)
     size_exponent: bool = False  # Foundation 11+ distributions read ``Q`` (0: by number)
+    #: ``normal``'s ``variance`` per standard deviation: v1912...v2106 and Foundation 9-10
+    #: sample ``erfInv(u)*variance`` with u uniform, whose standard deviation is
+    #: variance/sqrt(2) (normal.C@OpenFOAM-v1912.200626, @version-9); later ones read ``sigma``
+    normal_variance_per_std: float = math.sqrt(2.0)
     #: the force types that interpolate the carrier's volume fraction (needs alpha.<phase>)
     interpolates_alpha: frozenset[str] = frozenset()
     decomposer_key: str = "method"
@@ -116,6 +121,7 @@ _ESI_2112 = replace(
     variants=("esi-v2112",),
     ras_model_key="model",
     alpha_max_uncoupled=False,
+    normal_variance_per_std=1.0,
 )
 _ESI_2306 = replace(_ESI_2112, name="esi-v2306", first="v2306", variants=("esi-v2306", "esi-v2112"))
 _F9 = Dialect(
@@ -143,6 +149,7 @@ _F11 = replace(
               ("subSolver", "incompressibleFluid")),
     }),
     uncoupled_density_key="rho", mass_total=False, size_exponent=True,
+    normal_variance_per_std=1.0,
     precursor_application=(("application", "foamRun"), ("solver", "incompressibleFluid")),
     functions_file="system/controlDict", uncoupled_pressure=True,
 )  # fmt: skip

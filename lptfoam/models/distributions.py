@@ -66,7 +66,10 @@ class NormalSize(_Size):
     }  # fmt: skip
     type: Literal["normal"]
     mean: Positive = Field(description="mean diameter [m]")
-    std: Positive = Field(description="standard deviation [m] (OpenFOAM's 'variance' entry)")
+    std: Positive = Field(
+        description="standard deviation [m] (written as OpenFOAM's sigma, "
+        "or as variance = sqrt(2) std where normal reads variance)"
+    )
     min: Positive = Field(description="smallest diameter [m]")
     max: Positive = Field(description="largest diameter [m]")
 
