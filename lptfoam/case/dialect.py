@@ -54,7 +54,6 @@ class Dialect:
     applications: MappingProxyType = field(default_factory=lambda: _frozen(
         **{s: (("application", s),) for s in (MPPIC, DPM, ICO)}))  # fmt: skip
     cloud_name: str = "kinematicCloud"  # constant/<name>Properties, lagrangian/<name>
-    cloud_file: str = "kinematicCloudProperties"
     #: the cloud dictionary's top-level ``type`` per cloud kind (Foundation only)
     cloud_types: MappingProxyType = field(default_factory=_frozen)
     solution_active: bool = True  # ``solution { active true; }``
@@ -70,7 +69,6 @@ class Dialect:
     ras_model_key: str = "RASModel"
     patch_key: str = "patch"  # of patchInjection, patchFlowRateInjection
     mass_total: bool = True  # ``massTotal`` beside ``parcelBasisType`` (Foundation 11+: no)
-    size_exponent: bool = False  # Foundation 11+ distributions read ``Q`` (0: by number)
     #: ``normal``'s ``variance`` per standard deviation: v1912...v2106 and Foundation 9-10
     #: sample ``erfInv(u)*variance`` with u uniform, whose standard deviation is
     #: variance/sqrt(2) (normal.C@OpenFOAM-v1912.200626, @version-9); later ones read ``sigma``
@@ -88,6 +86,12 @@ class Dialect:
     debian_default: bool = True  # Allrun defaults WM_PROJECT_DIR to Debian's package
 
     # ------------------------------------------------------------------ lookups
+
+    @property
+    def cloud_file(self) -> str:
+        """The cloud dictionary in ``constant/`` (ESI: ``createFields.H``; Foundation:
+        ``parcelCloudNew.C``, ``name + "Properties"``)."""
+        return f"{self.cloud_name}Properties"
 
     def application(self, solver: str) -> tuple[tuple[str, str], ...]:
         """The controlDict lines that start ``solver`` (the plan's solver name)."""
@@ -129,7 +133,7 @@ _F9 = Dialect(
     applications=_frozen(**{MPPIC: (("application", "denseParticleFoam"),),
                             DPM: (("application", "denseParticleFoam"),),
                             ICO: (("application", "particleFoam"),)}),
-    cloud_name="cloud", cloud_file="cloudProperties",
+    cloud_name="cloud",
     cloud_types=_frozen(MPPIC="MPPICCloud", colliding="collidingCloud", plain="cloud"),
     solution_active=False, alpha_max_in_cloud=False, continuous_phase_key="continuousPhaseName",
     turbulence_file="momentumTransport", ras_model_key="model", patch_key="patchName",
@@ -148,7 +152,7 @@ _F11 = replace(
         ICO: (("application", "foamRun"), ("solver", "functions"),
               ("subSolver", "incompressibleFluid")),
     }),
-    uncoupled_density_key="rho", mass_total=False, size_exponent=True,
+    uncoupled_density_key="rho", mass_total=False,
     normal_variance_per_std=1.0,
     precursor_application=(("application", "foamRun"), ("solver", "incompressibleFluid")),
     functions_file="system/controlDict", uncoupled_pressure=True,

@@ -16,9 +16,6 @@ from lptfoam.models.injector import InjectionSite
 from lptfoam.physics.numbers import parcel_mass
 from lptfoam.scene import Scene
 
-CLOUD = "kinematicCloud"
-"""the cloud's name: constant/<CLOUD>Properties, <CLOUD>Positions"""
-
 
 class InMesh:
     """A fill region cut to the cells of an imported mesh (for positions.fill_region).
@@ -64,7 +61,7 @@ def injection_models(
     names: dict[str, str],
     basis: str,
     collide: bool,
-    positions_file: Callable[[int], str] = lambda i: f"{CLOUD}Positions{i or ''}",
+    positions_file: Callable[[int], str],
 ) -> tuple[list[dict[str, Any]], dict[str, np.ndarray], list[tuple[str, Any]]]:
     """The injection entries, the fills' parcel positions (file name -> points) and the
     (zone, box) pairs a box domain cuts into cell zones; each injection gives its own values
