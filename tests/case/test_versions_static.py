@@ -17,6 +17,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "models"))
 from conformance_scenes import plan_for, scene_with  # noqa: E402
 from static_conformance import check_files  # noqa: E402
+from test_conformance import VARIANTS  # noqa: E402
 
 from lptfoam.advisor.advise import advise  # noqa: E402
 from lptfoam.case.context import build_context  # noqa: E402
@@ -63,6 +64,24 @@ def test_every_catalogue_type_conforms_or_is_refused(version):
             assert of_type in str(err) and f"OpenFOAM {version.label}" in str(err), str(err)
     assert not problems, "\n".join(problems)
     assert written >= 0.85 * len(ENTRIES), f"only {written} of {len(ENTRIES)} types written"
+
+
+@pytest.mark.parametrize("version", STATIC, ids=lambda v: v.name)
+def test_every_option_variant_conforms_or_is_refused(version):
+    """The options inside types (nozzle methods and flows, several cone injectors, a parcel
+    basis) that the real-solver tests run for v1912."""
+    problems, refused = [], []
+    for name, (fragment, solver, _) in VARIANTS.items():
+        scene = scene_with(fragment, solver)
+        try:
+            problems += [f"{name}: {p}" for p in _problems(version, scene, plan_for(scene))]
+        except ModelUnavailable as err:
+            assert f"is not available in OpenFOAM {version.label}" in str(err), str(err)
+            refused.append(name)
+    assert not problems, "\n".join(problems)
+    if version.fork == "ESI" and version.number >= 2112:  # movingPoint removed in v2112
+        assert "cone_nozzle-movingPoint" in refused
+    assert len(refused) < len(VARIANTS)
 
 
 @pytest.mark.parametrize(("scene_name", "as_version"), [
