@@ -19,7 +19,9 @@ from typing import Any
 
 import jinja2
 
+from lptfoam.case.dialect import dialect_for
 from lptfoam.foam.formatter import foam_value
+from lptfoam.foam.versions import VERSIONS
 
 
 def templates_dir() -> Path:
@@ -82,10 +84,13 @@ def environment(variants: tuple[str, ...] = ()) -> _VariantEnvironment:
 
 def render(template: str, variants: tuple[str, ...] = (), **variables: Any) -> str:
     """Render one template (path relative to ``templates/``) with ``variables``, through the
-    dialect ``variants``.
+    dialect ``variants``; without a ``dialect`` and ``target`` in ``variables``, those of v1912.
 
     A template found in no folder of :func:`template_path` (also one a template includes) is
     a ValueError naming it and the folders."""
+    if "dialect" not in variables:  # rendered outside a case (run.decompose): Debian's v1912
+        variables = {"dialect": dialect_for(VERSIONS[0]), **variables}
+    variables.setdefault("target", VERSIONS[0])
     try:
         env = environment(variants)
         text = env.get_template(env.variant(template)).render(**variables)
