@@ -1,8 +1,8 @@
 """Every type OpenFOAM v1912 lists for kinematic clouds is catalogued or left out with a reason.
 
 The lists come from the reference catalogue made by running the solvers with bogus type names
-(``shared/reference/openfoam-v1912.md``); ``openfoam-v1912-types.json`` beside this file is a
-snapshot of them for machines without that file, kept identical by a test.
+(``shared/reference/openfoam-v1912.md``); ``lptfoam/foam/catalogues/openfoam-v1912-types.json``
+is a snapshot of them for machines without that file, kept identical by a test.
 """
 
 from __future__ import annotations

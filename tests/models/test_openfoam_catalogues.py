@@ -1,7 +1,8 @@
 """The per-version OpenFOAM catalogues: regenerated from source, well formed, and true to v1912.
 
 ``scripts/openfoam_catalogue.py`` reads each version's source tree; its output is committed as
-``openfoam-<version>-types.json`` and ``openfoam-<version>-keywords.json`` beside this file.
+``openfoam-<version>-types.json`` and ``openfoam-<version>-keywords.json`` in
+``lptfoam/foam/catalogues/`` (package data).
 With a v1912 source tree on the machine the script must reproduce the committed v1912 files
 byte for byte (and so the run-derived type lists, which ``test_coverage`` compares them with);
 without one (CI) that test is skipped and the committed files are only checked for shape. The
