@@ -49,6 +49,10 @@ _WHERE = {
     "check_supported": "run.openfoam",
     "ascii_backend_status": "foam.asciilist",
     "read_control": "foam.dictionary",
+    # the OpenFOAM versions lptfoam writes for
+    "VERSIONS": "foam.versions",
+    "parse_version": "foam.versions",
+    "describe_target": "case.dialect",
     # what goes wrong, by type
     "SceneError": "scene.errors",
     "CaseExistsError": "case.writer",
@@ -57,6 +61,7 @@ _WHERE = {
     "OpenFOAMNotFound": "run.openfoam",
     "WriteFailed": "foam.atomic",
     "ExportError": "report.export",
+    "UnsupportedVersion": "foam.versions",
 }
 
 if TYPE_CHECKING:  # for type checkers and IDEs: the eager imports
@@ -64,11 +69,13 @@ if TYPE_CHECKING:  # for type checkers and IDEs: the eager imports
 
     from .advisor.advise import advise
     from .advisor.plan import Plan
+    from .case.dialect import describe_target
     from .case.writer import Case, CaseExistsError, write_case
     from .foam.asciilist import ascii_backend_status
     from .foam.atomic import WriteFailed
     from .foam.casedir import CaseDir
     from .foam.dictionary import read_control
+    from .foam.versions import VERSIONS, UnsupportedVersion, parse_version
     from .report.export import ExportError, export_case
     from .report.html import write_report
     from .report.metrics import compute_metrics
@@ -97,6 +104,7 @@ def __dir__() -> list[str]:
 
 __all__ = [
     "SOLVERS",
+    "VERSIONS",
     "Case",
     "CaseDir",
     "CaseExistsError",
@@ -109,6 +117,7 @@ __all__ = [
     "RunResult",
     "Scene",
     "SceneError",
+    "UnsupportedVersion",
     "WriteFailed",
     "__version__",
     "advise",
@@ -116,11 +125,13 @@ __all__ = [
     "bundled_cases",
     "check_supported",
     "compute_metrics",
+    "describe_target",
     "export_case",
     "find_openfoam",
     "load_results",
     "load_scene",
     "parse_scene",
+    "parse_version",
     "read_control",
     "run_case",
     "write_case",

@@ -20,8 +20,15 @@ import numpy as np
 from lptfoam.foam.asciilist import ParseFailed, _np_numbers
 from lptfoam.foam.lists import NCOMP, FoamFileReader, to_label
 from lptfoam.foam.records import CloudReader
+from lptfoam.foam.stream import FoamReadError
 
-__all__ = ["RaggedField", "read_barycentric", "read_cloud_field", "read_positions"]
+__all__ = [
+    "RaggedField",
+    "read_barycentric",
+    "read_cloud_field",
+    "read_cloud_places",
+    "read_positions",
+]
 
 _TYPES = "label|scalar|vector|sphericalTensor|symmTensor|tensor"
 _FLAT_RE = re.compile(rf"^({_TYPES})(?:Field|List)$")
@@ -228,3 +235,22 @@ def read_barycentric(
         c, cell, tet_face, tet_pt = (np.ascontiguousarray(a) for a in out)
         return c, cell, tet_face, tet_pt
     return out
+
+
+def read_cloud_places(path: str | Path) -> tuple[str, tuple[np.ndarray, ...]]:
+    """A ``positions`` file of either fork, told apart by the shape of its records.
+
+    ESI's Cartesian ``(x y z) celli`` -> ``("cartesian", (xyz, cell))``; Foundation's
+    barycentric ``(a b c d) celli tetFacei tetPti`` (the records of ESI's ``coordinates``) ->
+    ``("barycentric", (coords, cell, tetFace, tetPt))``. A record of neither shape fails on the
+    Cartesian reading, whose error is raised. An empty list reads as Cartesian.
+    """
+    try:
+        s, lab = _read_cloud_records(path, "positions", 3, 1)
+        return "cartesian", (s, lab[:, 0])
+    except FoamReadError as cartesian:
+        try:
+            s, lab = _read_cloud_records(path, "positions", 4, 3)
+        except FoamReadError:
+            raise cartesian from None
+        return "barycentric", (s, lab[:, 0], lab[:, 1], lab[:, 2])

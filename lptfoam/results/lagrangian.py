@@ -1,19 +1,24 @@
-"""The Lagrangian clouds of a time directory written by OpenFOAM v1912 (MPPICFoam, DPMFoam, ...).
+"""The Lagrangian clouds of a time directory written by OpenFOAM (MPPICFoam, DPMFoam, ...).
 
 A time directory ``<t>/lagrangian/<cloud>/`` holds one file per parcel property, each read by
 :mod:`.cloudfiles`.  :func:`read_cloud` reads a whole cloud into a dict; for a decomposed case
-it concatenates the ``processor<N>`` pieces (:func:`read_cloud_decomposed`).
+it concatenates the ``processor<N>`` pieces (:func:`read_cloud_decomposed`). Foundation (9 on)
+writes only barycentric records, into a file named ``positions`` (``IOPosition.C@version-12``):
+:func:`~.cloudfiles.read_cloud_places` tells the two kinds apart by their records, and
+:func:`read_cloud` turns barycentric ones into x, y, z with the mesh
+(:mod:`lptfoam.foam.barycentric`; serial cases).
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from lptfoam.foam.barycentric import TetDecomposition
 from lptfoam.foam.casedir import CaseDir
 from lptfoam.foam.lists import FoamFileReader
 from lptfoam.foam.stream import FoamReadError
@@ -23,6 +28,7 @@ from lptfoam.results.cloudfiles import (
     _classify,
     read_barycentric,
     read_cloud_field,
+    read_cloud_places,
     read_positions,
 )
 
@@ -68,7 +74,28 @@ def _is_ragged(path: Path) -> bool:
     return kind in ("nested", "compact")
 
 
-def _read_cloud_dir(cdir: Path, fields: Iterable[str] | None) -> CloudData:
+def case_tets(case: str | Path) -> TetDecomposition:
+    """The tet decomposition of a serial case's static mesh (for barycentric records)."""
+    from lptfoam.foam.polymesh import read_mesh
+
+    m = read_mesh(case)
+    return TetDecomposition(
+        m.points, m.face_offsets, m.face_points, m.owner, m.neighbour, m.cell_centres
+    )
+
+
+#: the mesh's tet decomposition, made when a cloud's positions are barycentric (None: none)
+Tets = Callable[[], TetDecomposition] | None
+
+
+def _no_tets() -> TetDecomposition:
+    raise FoamReadError(
+        "processor*", "barycentric positions (Foundation layout) of a decomposed case: the "
+        "processor boundaries' tets are not known here; run reconstructPar first",
+    )  # fmt: skip
+
+
+def _read_cloud_dir(cdir: Path, fields: Iterable[str] | None, tets: Tets = None) -> CloudData:
     available = list_cloud_fields(cdir)
     if fields is None:
         want = [f for f in available if f not in CLOUD_FILES and not _is_ragged(cdir / f)]
@@ -82,7 +109,7 @@ def _read_cloud_dir(cdir: Path, fields: Iterable[str] | None) -> CloudData:
         missing = [f for f in want if f not in available]
         if with_pos and "positions" not in available:
             missing.append("positions")
-        if with_bary and "coordinates" not in available:
+        if with_bary and "coordinates" not in available and "positions" not in available:
             missing.append("coordinates")
         if missing:
             raise FileNotFoundError(
@@ -90,6 +117,23 @@ def _read_cloud_dir(cdir: Path, fields: Iterable[str] | None) -> CloudData:
             )
     out: CloudData = {}
     pos_cell: np.ndarray | None = None
+    if (with_pos or with_bary) and "coordinates" not in available and "positions" in available:
+        kind, places = read_cloud_places(cdir / "positions")
+        if kind == "cartesian" and with_bary:
+            raise FileNotFoundError(f"{cdir}: no coordinates (available: {', '.join(available)})")
+        if kind == "barycentric":  # Foundation: the positions file holds barycentric records
+            c, cell, tf, tp = places
+            if with_pos:
+                mesh = tets() if tets is not None else case_tets(cdir.parents[2])
+                out["positions"] = mesh.positions(c, cell, tf, tp)
+            out["cell"] = cell
+            if with_bary:
+                out["coordinates"], out["tetFace"], out["tetPt"] = c, tf, tp
+            with_pos = with_bary = False
+        else:
+            out["positions"], pos_cell = places
+            out["cell"] = pos_cell
+            with_pos = False
     if with_pos:
         out["positions"], pos_cell = read_positions(cdir / "positions")
         out["cell"] = pos_cell
@@ -118,6 +162,7 @@ def read_cloud(
     cloud: str = "kinematicCloud",
     fields: Iterable[str] | None = None,
     decomposed: bool | None = None,
+    tets: Tets = None,
 ) -> CloudData:
     """Read a cloud of one time directory into ``{name: array}``.
 
@@ -131,6 +176,8 @@ def read_cloud(
       ``<case>/processor*/<time>`` exist, the processor pieces are concatenated in processor
       order (``decomposed=None``, the default); ``decomposed=True`` forces that, ``False``
       forbids it.
+    * Foundation's barycentric ``positions`` become x, y, z through the case's mesh (``tets``
+      gives its decomposition, made once by a caller reading many times; default: read here).
     """
     tdir = Path(time_dir)
     cdir = tdir / "lagrangian" / cloud
@@ -141,7 +188,7 @@ def read_cloud(
     if not cdir.is_dir():
         clouds = list_clouds(tdir)
         raise FileNotFoundError(f"no cloud {cloud!r} in {tdir} (clouds there: {clouds or 'none'})")
-    return _read_cloud_dir(cdir, fields)
+    return _read_cloud_dir(cdir, fields, tets)
 
 
 def read_cloud_decomposed(
@@ -167,7 +214,7 @@ def read_cloud_decomposed(
         cdir = p / time_name / "lagrangian" / cloud
         if not cdir.is_dir():
             continue
-        d = _read_cloud_dir(cdir, fields)
+        d = _read_cloud_dir(cdir, fields, _no_tets)
         if names is None:
             names = list(d)
             fields = names  # the same files from every processor
