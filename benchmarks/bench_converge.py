@@ -7,7 +7,7 @@ error (coverage; issue 14's target: at least 90 %) and the ratio of estimated to
 separately for the one-at-a-time runs and for the confirmation runs of combinations (whose
 modelled estimate is what the confirmation checks: a rejected one is expected to miss).
 
-* settling particle (tests/converge/settling-particle.toml, Euler and analytical): the
+* settling particle (cases/converge/settling-particle.toml, Euler and analytical): the
   settling velocity at T = 0.8 tau_p against the sphereDrag ODE solved with RK4 here;
 * settling column (cases/settling-column.toml, run to --column-end-time, 1.2 s by default):
   the bed height against V_p / (A alpha_packed) (``bed_height_expected`` of each run's
@@ -109,7 +109,7 @@ def main() -> None:
     cases = args.cases.split(",")
     rows: list[dict] = []
     if "particle" in cases:
-        scene = ROOT / "tests" / "converge" / "settling-particle.toml"
+        scene = ROOT / "cases" / "converge" / "settling-particle.toml"
         for scheme in ("Euler", "analytical"):
             path = work / f"particle-{scheme}.toml"
             path.write_text(

@@ -1,6 +1,7 @@
 """``lptfoam converge`` on the smallest real scene: one 5 um glass sphere settling from rest.
 
-The scene (settling-particle.toml): tau_p = rho_p d^2 / (18 mu) = 2500 (5e-6)^2 / (18 1.8e-5)
+The scene (cases/converge/settling-particle.toml): tau_p = rho_p d^2 / (18 mu)
+= 2500 (5e-6)^2 / (18 1.8e-5)
 = 1.929e-4 s, run to T = 0.8 tau_p. The time-step ladder has 4, 2, 1 and 1/2 times the
 scene's 8 steps; the settling velocity at the logged end time T is first order in dt for
 both of v1912's schemes (the injected parcel is moved once more in its injection step, so its
@@ -23,7 +24,7 @@ from lptfoam.cli import main
 from lptfoam.foam.casedir import STATUS_FILE
 
 HERE = Path(__file__).parent
-SCENE = HERE / "settling-particle.toml"
+SCENE = HERE.parents[1] / "cases" / "converge" / "settling-particle.toml"
 RHO_P, D, RHO_F, MU, G = 2500.0, 5.0e-6, 1.2, 1.8e-5, 9.81
 TAU_P = RHO_P * D**2 / (18 * MU)
 

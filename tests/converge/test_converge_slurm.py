@@ -14,7 +14,7 @@ from lptfoam.cli import main
 
 pytestmark = [pytest.mark.slurm, pytest.mark.openfoam]
 
-SCENE = Path(__file__).parent / "settling-particle.toml"
+SCENE = Path(__file__).resolve().parents[2] / "cases" / "converge" / "settling-particle.toml"
 
 
 def _study(out: Path, *backend: str) -> dict:
