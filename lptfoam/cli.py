@@ -161,7 +161,8 @@ def _print_ascii_backend(console: Any) -> None:
 @main.command()
 @click.argument("scene", type=click.Path(exists=True, dir_okay=False))
 @click.option("--json", "as_json", is_flag=True, help="Print the plan as JSON.")
-def advise(scene: str, as_json: bool) -> None:
+@click.option("--explain", is_flag=True, help="Also the basis, threshold and source of each.")
+def advise(scene: str, as_json: bool, explain: bool) -> None:
     """Print the modelling plan for SCENE with the numbers behind each decision."""
     sc = _load_scene_or_exit(scene)
     plan = _advise_or_exit(sc)
@@ -170,31 +171,53 @@ def advise(scene: str, as_json: bool) -> None:
 
         click.echo(json.dumps(plan.to_dict(), indent=2, default=str))
         return
-    _print_plan(plan, sc.name)
+    _print_plan(plan, sc.name, explain)
 
 
-def _print_plan(plan: Any, title: str) -> None:
+def _plan_value(d: Any) -> str:
+    value = d.value
+    if isinstance(value, dict):
+        value = ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
+                          for k, v in value.items())  # fmt: skip
+    elif isinstance(value, float):
+        value = f"{value:.4g}"
+    return str(value) + (f" (user; advised {d.advised})" if d.overridden else "")
+
+
+def _print_plan(plan: Any, title: str, explain: bool = False) -> None:
+    """The plan as tables. Compact by default, one line per decision (value and reason cut to
+    the terminal's width); ``explain`` adds basis, threshold and source, wrapped."""
     from rich.markup import escape
     from rich.table import Table
 
-    table = Table(title=f"Plan for {escape(title)}", show_lines=False)
-    for col in ("decision", "value", "basis", "threshold", "reason"):
-        table.add_column(col, overflow="fold")
+    hint = "" if explain else " (--explain: basis, threshold, source)"
+    table = Table(title=f"Plan for {escape(title)}{hint}", show_lines=explain)
+    if explain:
+        for col in ("decision", "value", "basis", "threshold", "reason", "source"):
+            table.add_column(col, overflow="fold")
+    else:
+        keys = max((len(k) for k in plan.decisions), default=8)
+        width = _console().width
+        longest = max((len(_plan_value(d)) for d in plan.decisions.values()), default=12)
+        value_w = min(30, width // 4, max(12, longest))
+        reason_w = max(20, width - keys - value_w - 10)  # 10: borders and padding
+        table.add_column("decision", no_wrap=True, min_width=keys)
+        table.add_column("value", no_wrap=True, overflow="ellipsis", max_width=value_w)
+        table.add_column("reason", no_wrap=True, overflow="ellipsis", max_width=reason_w)
     for d in plan.decisions.values():
-        value = d.value
-        if isinstance(value, dict):
-            value = ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
-                              for k, v in value.items())  # fmt: skip
-        elif isinstance(value, float):
-            value = f"{value:.4g}"
-        shown = str(value) + (f" (user; advised {d.advised})" if d.overridden else "")
-        basis = f"{d.basis} = {d.basis_value:.3g}" if d.basis and d.basis_value is not None else ""
-        table.add_row(*(escape(str(c)) for c in (d.key, shown, basis, d.threshold, d.reason)))
+        cells = [d.key, _plan_value(d)]
+        if explain:
+            basis = (f"{d.basis} = {d.basis_value:.3g}"
+                     if d.basis and d.basis_value is not None else "")  # fmt: skip
+            cells += [basis, d.threshold, d.reason, d.source]
+        else:
+            cells.append(d.reason)
+        table.add_row(*(escape(str(c)) for c in cells))
     console = _console()
     console.print(table)
     q = Table(title="Numbers", show_lines=False)
     for col in ("quantity", "symbol", "value", "unit"):
-        q.add_column(col)
+        q.add_column(col, no_wrap=not explain, overflow="fold" if explain else "ellipsis")
     for x in plan.quantities.values():
         q.add_row(*(escape(str(c)) for c in (x.name, x.symbol, f"{x.value:.4g}", x.unit)))
     console.print(q)
