@@ -34,6 +34,7 @@ INSTALL_HINT = (
 _BUILD_RE = re.compile(r"^Build\s*:\s*(.+?)\s*$")
 _BASHRC_VERSION_RE = re.compile(r"^\s*(?:export\s+)?WM_PROJECT_VERSION=([\w.+-]+)", re.M)
 _DEBIAN_DIR = Path("/usr/share/openfoam")
+_DEBIAN_TUTORIALS = Path("/usr/share/doc/openfoam-examples/examples")
 
 
 class OpenFOAMNotFound(RuntimeError):
@@ -63,6 +64,16 @@ class OpenFOAM:
         env["PATH"] = os.pathsep.join([*extra, path])
         env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
         env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        # what a tutorial's Allrun lines use ($FOAM_TUTORIALS/resources/...), as etc/bashrc
+        # sets them; Debian's openfoam-examples puts the tutorials under /usr/share/doc
+        env.setdefault("FOAM_ETC", str(self.project_dir / "etc"))
+        if self.version:
+            env.setdefault("WM_PROJECT_VERSION", self.version)
+        if "FOAM_TUTORIALS" not in env:
+            for d in (self.project_dir / "tutorials", _DEBIAN_TUTORIALS):
+                if d.is_dir():
+                    env["FOAM_TUTORIALS"] = str(d)
+                    break
         return env
 
     def which(self, tool: str) -> str | None:

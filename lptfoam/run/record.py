@@ -36,6 +36,8 @@ class RunResult:
     n_procs: int = 1
     resumed_from: str | None = None
     notes: list[str] = field(default_factory=list)
+    prep: list[dict[str, Any]] = field(default_factory=list)  # each preparation step's record
+    prep_mesh: str | None = None  # the mesh's fingerprint when the preparation ended
 
     @property
     def ok(self) -> bool:
@@ -51,6 +53,8 @@ class RunResult:
             "resumed_from": self.resumed_from,
             "notes": self.notes,
             "steps": [asdict(s) for s in self.steps],
+            "prep": self.prep,
+            "prep_mesh": self.prep_mesh,
             "diagnosis": asdict(self.diagnosis),
         }
 

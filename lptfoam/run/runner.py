@@ -39,14 +39,16 @@ from pathlib import Path
 from typing import Any
 
 from lptfoam.foam.atomic import WriteFailed, classify
+from lptfoam.foam.casedir import PLAN_FILE
 from lptfoam.foam.dictionary import read_control
 
-from .allrun import _check_renumber, _plan_steps
+from .allrun import _check_renumber, _plan_steps, _StepPlan
 from .context import _num, case_context, cloud_names
 from .disk import write_failure
 from .errors import CaseHasResults, RunRefused
 from .live import LiveParser
 from .openfoam import OpenFOAM, check_supported, find_openfoam
+from .prep import decide, previous_prep
 from .process import StepResult, run_step
 from .record import RunResult
 from .stages import post, prepare, solve
@@ -144,7 +146,7 @@ def _start(
         raise RunRefused(f"{case}: system/controlDict has no 'application'")
     start_time = _num(control.get("startTime")) or 0.0
     clouds = cloud_names(case)
-    plan = _plan_steps(case, solver)
+    plan = _plan_steps(case, solver, env)
     notes += plan.notes
     procs = _processor_dirs(case)
     proc_times = [t for t in _common_times(procs) if t[0] > start_time] if procs else []
@@ -161,10 +163,17 @@ def _start(
         )
     written = proc_times if (parallel and proc_times) else times
     if written and not resume:
+        redo = (
+            "regenerate the case (lptfoam run SCENE --force)"
+            if (case / PLAN_FILE).exists()
+            else f"remove its time folders after {control.get('startTime', 0)} to run it again"
+        )
         raise CaseHasResults(
             f"{case} already has results up to t = {written[-1][1]}: resume them with"
-            " --resume, or regenerate the case (lptfoam run SCENE --force)"
+            f" --resume, or {redo}"
         )
+    if written and resume:
+        _check_prep_unchanged(case, plan)
     run = RunState(
         case=case, solver=solver, control=control, env=env, t0=t0, start_time=start_time,
         end_time=_num(control.get("endTime")), n_procs=n_procs, resume=resume, plan=plan,
@@ -177,3 +186,14 @@ def _start(
     for n in notes:
         run.event("note", text=n)
     return run
+
+
+def _check_prep_unchanged(case: Path, plan: _StepPlan) -> None:
+    """Refuse to resume results computed on a mesh the preparation would now change."""
+    for d in decide(case, plan.pre, *previous_prep(case)):
+        if d.reason.startswith("repeated"):
+            raise RunRefused(
+                f"{case}: not resumed: {d.step.name} would be {d.reason} (the written times"
+                " belong to the case as it was prepared then); undo the change, or remove the"
+                " time folders and run the case again from the start"
+            )

@@ -21,13 +21,16 @@ from typing import Any
 from lptfoam.foam.casedir import INCOMPLETE_DIR
 from lptfoam.foam.dictionary import set_control
 
+from .allrun import PrepStep
 from .decompose import _decompose_dict
 from .diagnose import DOUBTED_KINDS, Diagnosis, diagnose
 from .disk import check_space, disk_watch, solver_write_failure, write_failure
 from .live import LiveParser
 from .logparse import LogSummary
+from .prep import PrepDecision, decide, mesh_print, prep_entry, previous_prep
 from .process import STOP_SIGNAL, StepResult, _graceful_stop, run_step
 from .record import RunResult
+from .shell import unpack_named
 from .state import ProgressCallback, RunState, preload_post_run
 from .timefolders import (
     _aligned_writes,
@@ -60,15 +63,53 @@ def prepare(run: RunState) -> RunResult | None:
     if full is not None:
         what = "not resumed" if run.resume else "not started"
         return run.finish(write_failure(full, what, run.case))
-    if run.resume:
+    decisions = decide(run.case, run.plan.pre, *previous_prep(run.case))
+    written = run.proc_times or [t for t in _time_dirs(run.case) if t[0] > run.start_time]
+    if run.resume and (written or not any(d.run for d in decisions)):
+        run.prep, run.prep_mesh = previous_prep(run.case)  # carried on for the next rerun
         return resume_point(run)
-    if run.plan.restore0:
+    return _run_prep(run, decisions)
+
+
+def _run_prep(run: RunState, decisions: list[PrepDecision]) -> RunResult | None:
+    """Run the steps the decisions say, stop at the first failure; record every step."""
+    outcome: list[tuple[PrepDecision, str, bool]] = []
+    failure: RunResult | None = None
+    for d in decisions:
+        if failure is not None:
+            outcome.append((d, "not run", False))
+        elif not d.run:
+            outcome.append((d, "skipped", True))
+        else:
+            failure = _run_one(run, d.step)
+            outcome.append((d, "failed" if failure is not None else "ran", failure is None))
+    run.prep = [prep_entry(run.case, d, status, ok) for d, status, ok in outcome]
+    run.prep_mesh = mesh_print(run.case)
+    for verb in ("skipped", "repeated"):
+        told = [f"{d.step.name} ({d.reason.split(': ', 1)[1]})" for d in decisions
+                if d.reason.startswith(verb)]  # fmt: skip
+        if told:
+            run.note(f"preparation steps {verb}: " + "; ".join(told))
+    if failure is not None:
+        run.finish(failure.diagnosis)  # again: the record now holds the prep entries
+    return failure
+
+
+def _run_one(run: RunState, step: PrepStep) -> RunResult | None:
+    """Run one preparation step; a result: it failed (diagnosed)."""
+    if step.kind == "restore0":
+        shutil.rmtree(run.case / "0", ignore_errors=True)
         _copy_tree(run.case / "0.orig", run.case / "0")
         run.notes.append("0.orig copied to 0 (restore0Dir)")
-    for name, command in run.plan.pre:
-        step = run.util(name, command, 1800)
-        if step.returncode != 0 or step.timed_out:
-            return run.failed(step)
+        return None
+    if step.kind == "shell":
+        unpacked = unpack_named(run.case, step.line, run.env)
+        if unpacked:
+            run.note(f"unpacked {', '.join(unpacked)} from .gz for `{step.line}` (Debian ships"
+                     " tutorial files gzipped)")  # fmt: skip
+    result = run.util(step.name, list(step.command), 1800)
+    if result.returncode != 0 or result.timed_out:
+        return run.failed(result, step.line if step.kind == "shell" else "")
     return None
 
 

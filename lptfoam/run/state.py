@@ -50,6 +50,8 @@ class RunState:
     stall_timeout: float | None
     context: dict[str, Any] | None
     steps: list[StepResult] = field(default_factory=list)
+    prep: list[dict[str, Any]] = field(default_factory=list)  # the record of each prep step
+    prep_mesh: str | None = None  # the mesh's fingerprint when the preparation ended
     resumed_from: str | None = None
     ctx: dict[str, Any] = field(default_factory=dict)  # the physics context, filled by ``warm``
     warm: threading.Thread | None = None
@@ -92,9 +94,13 @@ class RunState:
     def finish(
         self, diag: Diagnosis, summary: LogSummary | None = None, *, merge_series: bool = False
     ) -> RunResult:
+        if not diag.ok and diag.kind != "interrupted" and self.plan.not_run:
+            diag.notes.append("the Allrun lines lptfoam did not run may explain it: "
+                              + " | ".join(self.plan.not_run))  # fmt: skip
         result = RunResult(str(self.case), self.solver, self.steps, diag,
                            time.monotonic() - self.t0, summary, self.n_procs,
-                           self.resumed_from, list(self.notes))  # fmt: skip
+                           self.resumed_from, list(self.notes), self.prep,
+                           self.prep_mesh)  # fmt: skip
         return save_result(result, merge_series=merge_series)
 
     def util(self, name: str, command: list[str], limit: float) -> StepResult:
@@ -106,9 +112,12 @@ class RunState:
         self.event("step_end", name=name, returncode=step.returncode, wall_time=step.wall_time)
         return step
 
-    def failed(self, step: StepResult) -> RunResult:
-        """The diagnosis of a utility that failed, from its log (or the log it names)."""
+    def failed(self, step: StepResult, line: str = "") -> RunResult:
+        """The diagnosis of a utility that failed, from its log (or the log it names);
+        ``line``: the Allrun shell line the step ran (its own output is the message)."""
         log = Path(step.log)
+        if line:
+            return self.finish(_shell_failure(step, line, self.case))
         if step.name == "Allpre":  # the script names the log of the utility that failed
             m = re.search(r"see (\S*log\.\S+)", log.read_text(errors="replace"))
             sub = (self.case / m.group(1)) if m else None
@@ -124,6 +133,22 @@ class RunState:
             where += f" ({os.path.relpath(log, self.case)})"
         diag = dataclasses.replace(diag, message=f"{where}: {diag.message}")
         return self.finish(diag, summary)
+
+
+def _shell_failure(step: StepResult, line: str, case: Path) -> Diagnosis:
+    try:
+        said = Path(step.log).read_text(errors="replace").strip().splitlines()
+    except OSError:
+        said = []
+    out = said[-1] if said else "no output"
+    how = "timed out" if step.timed_out else f"exit {step.returncode}"
+    return Diagnosis(
+        ok=False, kind="fatal_error",
+        message=f"Allrun line `{line}` failed ({how}): {out}",
+        cause="a preparation step of the Allrun failed, so the case is not ready to run",
+        suggestion=f"fix what the line needs (see {os.path.relpath(step.log, case)}), then"
+        " rerun: lptfoam repeats this step and every step after it",
+    )  # fmt: skip
 
 
 # ---------------------------------------------------------------------------------------------

@@ -21,13 +21,14 @@ import pytest
 from lptfoam.advisor.advise import advise
 from lptfoam.case.writer import write_case
 from lptfoam.foam.casedir import RUN_FILE, SERIES_FILE
-from lptfoam.run.allrun import _allrun_lines, _check_renumber, _plan_steps
+from lptfoam.run.allrun import _check_renumber, _plan_steps
 from lptfoam.run.context import case_context
 from lptfoam.run.diagnose import diagnose
 from lptfoam.run.errors import CaseHasResults, RunRefused
 from lptfoam.run.logparse import parse_log, read_series_json
 from lptfoam.run.process import run_step
 from lptfoam.run.runner import run_case
+from lptfoam.run.shell import COMMANDS
 from lptfoam.run.timefolders import _aligned_writes, _incomplete_times, quarantine_incomplete
 from lptfoam.scene import parse_scene
 
@@ -134,21 +135,31 @@ HEAD = (
 
 
 def test_tutorial_allrun_steps(tmp_path):
+    """The Allrun's lines in their order: restore0Dir, utilities, plain shell lines (cp)."""
     case = _tutorial_like(
         tmp_path / "c",
         HEAD + "./Allrun.pre\nrunApplication decomposePar\nrunParallel $(getApplication)\n"
         "runApplication reconstructPar -latestTime\nrunApplication foamToVTK -latestTime\n",
         pre=HEAD + "restore0Dir\nrunApplication blockMesh\nrunApplication -s zone \\\n"
-        "    topoSet -dict system/zone.topoSet\ncp $FOAM_TUTORIALS/x.stl constant/\n",
+        "    topoSet -dict system/zone.topoSet\ncp $FOAM_TUTORIALS/x.stl constant/\n"
+        "find . -name '*.orig' | xargs rm\n",
     )
-    cmds, unknown = _allrun_lines(case / "Allrun")
-    assert unknown == ["cp $FOAM_TUTORIALS/x.stl constant/"]
-    plan = _plan_steps(case, "MPPICFoam")
-    assert plan.restore0
-    assert plan.pre == [("blockMesh", ["blockMesh"]),
-                        ("topoSet.zone", ["topoSet", "-dict", "system/zone.topoSet"])]  # fmt: skip
+    plan = _plan_steps(case, "MPPICFoam", {"FOAM_TUTORIALS": "/t"})
+    assert [(s.name, s.kind, s.command) for s in plan.pre] == [
+        ("restore0Dir", "restore0", ("restore0Dir",)),
+        ("blockMesh", "openfoam", ("blockMesh",)),
+        ("topoSet.zone", "openfoam", ("topoSet", "-dict", "system/zone.topoSet")),
+        ("cp", "shell", ("sh", "-c", "cp $FOAM_TUTORIALS/x.stl constant/")),
+    ]
+    assert plan.pre[2].inputs == ("system/topoSetDict", "system/zone.topoSet")
+    assert plan.pre[3].inputs == ("/t/x.stl", "constant/")
     assert plan.post == [("foamToVTK", ["foamToVTK", "-latestTime"])]
-    assert any("not understood" in n and "cp $FOAM_TUTORIALS" in n for n in plan.notes)
+    assert plan.not_run == ["find . -name '*.orig' | xargs rm (find: not one of "
+                            + ", ".join(COMMANDS) + ")"]  # fmt: skip
+    assert any("cannot run" in n and "find . -name" in n for n in plan.notes)
+    # without $FOAM_TUTORIALS the cp line cannot be run, and says why
+    plan = _plan_steps(case, "MPPICFoam", {})
+    assert "cp $FOAM_TUTORIALS/x.stl constant/ ($FOAM_TUTORIALS not set)" in plan.not_run
 
 
 def test_allrun_renumber_refused_for_decomposed_cloud(tmp_path):
