@@ -67,6 +67,7 @@ def run_step(
     stall_timeout: float | None = None,
     on_line: LineCallback | None = None,
     on_interrupt: Callable[[subprocess.Popen[str]], None] | None = None,
+    on_timeout: Callable[[subprocess.Popen[str]], None] | None = None,
     watch: Callable[[], str | None] | None = None,
     poll: float = 0.2,
 ) -> StepResult:
@@ -80,7 +81,8 @@ def run_step(
     stop when there was no progress for that long. ``watch`` is asked at every poll that brought
     no output (a full disk stops the log too); a string it returns stops the process for that
     reason, as from ``on_line``. On Ctrl-C ``on_interrupt(proc)`` is called (default: stop the
-    process group), then KeyboardInterrupt is raised again.
+    process group), then KeyboardInterrupt is raised again; at the ``timeout``,
+    ``on_timeout(proc)`` (default: stop the process group; a solver is asked to write first).
     """
     log_path = Path(case) / f"log.{name}"
     env = dict(env, PWD=str(case))
@@ -136,7 +138,8 @@ def run_step(
             now = time.monotonic()
             if timeout is not None and now - t0 > timeout:
                 timed_out = True
-                _stop(proc)
+                (on_timeout or _stop)(proc)
+                follow(reader)  # what it printed while writing
                 break
             if stall_timeout is not None and now - last_progress > stall_timeout:
                 stalled = True

@@ -243,6 +243,7 @@ def solve(
                         stall_timeout=run.stall_timeout,
                         on_line=_line_watch(parser, progress, courant_limit, max_subcycles),
                         on_interrupt=_graceful_stop(grace),
+                        on_timeout=_graceful_stop(grace),
                         watch=partial(disk_watch, case))  # fmt: skip
     except KeyboardInterrupt:
         if restore:
@@ -336,6 +337,15 @@ def post(
                     cause=f"see log.{name}", suggestion="fix the utility's dictionary and rerun",
                 )  # fmt: skip
                 break
+    if step.timed_out:
+        latest = _time_dirs(case)
+        at = latest[-1][1] if latest and latest[-1][0] > run.start_time else None
+        run.note(
+            f"at the timeout {run.solver} wrote the current time {at} and stopped:"
+            f" continue with lptfoam run {case} --resume"
+            if at is not None
+            else "the solver was stopped at the timeout before it wrote a time"
+        )
     if run.resumed_from is not None and run.clouds:
         drawn = ctx.get("stochastic")
         by = f" (drawn here by {', '.join(drawn)})" if drawn else ""
