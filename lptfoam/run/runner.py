@@ -114,6 +114,7 @@ def run_case(
             raise
         return run.finish(write_failure(failure, "the run could not go on", run.case))
     finally:
+        run.restore_control()  # a resume's startFrom (and write schedule), byte for byte
         run.settle()
 
 

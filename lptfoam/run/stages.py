@@ -7,7 +7,6 @@ had already finished).
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import math
 import os
@@ -16,10 +15,8 @@ import time
 from collections.abc import Callable
 from functools import partial
 from pathlib import Path
-from typing import Any
 
 from lptfoam.foam.casedir import INCOMPLETE_DIR
-from lptfoam.foam.dictionary import set_control
 
 from .allrun import PrepStep
 from .decompose import _decompose_dict
@@ -129,8 +126,11 @@ def resume_point(run: RunState) -> RunResult | None:
     latest = [t for t in remaining if t[0] > start_time]
     run.resumed_from = latest[-1][1] if latest else None
     if str(run.control.get("startFrom", "latestTime")) != "latestTime":
-        set_control(case, startFrom="latestTime")
-        run.notes.append("controlDict startFrom set to latestTime")
+        run.edit_control(startFrom="latestTime")
+        run.notes.append(
+            "controlDict startFrom latestTime for this run (the file is restored byte for byte"
+            " when the run ends)"
+        )
     end_time = run.end_time
     if latest and end_time is not None and latest[-1][0] >= end_time * (1 - 1e-9):
         diag = Diagnosis(
@@ -203,21 +203,20 @@ def _line_watch(
     return on_line
 
 
-def _align_resumed_writes(run: RunState) -> dict[str, Any]:
-    """Keep an uninterrupted run's write times after a resume; the entries to restore."""
+def _align_resumed_writes(run: RunState) -> None:
+    """Keep an uninterrupted run's write times after a resume (the controlDict is restored
+    when the solver ends)."""
     if not (run.resume and run.resumed_from is not None):
-        return {}
+        return
     align = _aligned_writes(run.control, float(run.resumed_from), run.start_time)
     if not align:
-        return {}
-    restore = {k: run.control[k] for k in align}
-    set_control(run.case, **align)
+        return
+    run.edit_control(**align)
     run.note(
         f"resumed from {run.resumed_from}, off the write schedule: writeControl timeStep,"
         f" writeInterval {align['writeInterval']} during the run (same write times as"
         " an uninterrupted run), restored afterwards"
     )
-    return restore
 
 
 def solve(
@@ -235,7 +234,7 @@ def solve(
     case, solver = run.case, run.solver
     parser = LiveParser(run.end_time)
     log_name = solver if not run.resume else f"{solver}.resume{_next_resume_index(case, solver)}"
-    restore = _align_resumed_writes(run)
+    _align_resumed_writes(run)
     run.event("step_start", name=log_name, command=command, solver=True)
     run.background("lptfoam-preload", preload_post_run)
     try:
@@ -246,8 +245,7 @@ def solve(
                         on_timeout=_graceful_stop(grace),
                         watch=partial(disk_watch, case))  # fmt: skip
     except KeyboardInterrupt:
-        if restore:
-            set_control(case, **restore)
+        run.restore_control()
         summary = parser.finish()
         latest = (
             _common_times(run.procs or _processor_dirs(case)) if run.parallel else _time_dirs(case)
@@ -264,9 +262,7 @@ def solve(
         run.finish(diag, summary, merge_series=run.resume)
         raise
     finally:
-        if restore:
-            with contextlib.suppress(Exception):
-                set_control(case, **restore)
+        run.restore_control()
     run.steps.append(step)
     run.event("step_end", name=log_name, returncode=step.returncode, wall_time=step.wall_time)
     summary = parser.finish()

@@ -6,6 +6,7 @@ import contextlib
 import dataclasses
 import os
 import re
+import stat
 import threading
 import time
 from collections.abc import Callable
@@ -13,6 +14,9 @@ from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
 from typing import Any
+
+from lptfoam.foam.atomic import write_bytes_atomic
+from lptfoam.foam.dictionary import set_control
 
 from .allrun import _StepPlan
 from .context import case_context
@@ -53,6 +57,7 @@ class RunState:
     prep: list[dict[str, Any]] = field(default_factory=list)  # the record of each prep step
     prep_mesh: str | None = None  # the mesh's fingerprint when the preparation ended
     resumed_from: str | None = None
+    control_kept: tuple[bytes, int] | None = None  # the controlDict before lptfoam edited it
     ctx: dict[str, Any] = field(default_factory=dict)  # the physics context, filled by ``warm``
     warm: threading.Thread | None = None
     threads: list[threading.Thread] = field(default_factory=list)  # every background thread
@@ -82,6 +87,20 @@ class RunState:
         its heap: lptfoam then died of SIGSEGV or SIGABRT instead of exiting 130."""
         for thread in self.threads:
             thread.join()
+
+    def edit_control(self, **entries: Any) -> None:
+        """Set controlDict entries for this run; :meth:`restore_control` puts back the file."""
+        path = self.case / "system" / "controlDict"
+        if self.control_kept is None:
+            self.control_kept = (path.read_bytes(), stat.S_IMODE(path.stat().st_mode))
+        set_control(self.case, **entries)
+
+    def restore_control(self) -> None:
+        """The controlDict as it was before :meth:`edit_control`, byte for byte."""
+        if self.control_kept is not None:
+            data, mode = self.control_kept
+            write_bytes_atomic(self.case / "system" / "controlDict", data, mode=mode)
+            self.control_kept = None
 
     def physics(self) -> dict[str, Any]:
         if self.warm is not None:

@@ -383,6 +383,37 @@ def test_timeout_writes_the_current_time_then_resume_goes_on(tmp_path, of_env):
 
 
 @pytest.mark.openfoam
+def test_resume_restores_the_tutorials_controldict_byte_for_byte(tmp_path, of_env):
+    """The column tutorial (startFrom startTime) stopped after 4 steps, then resumed off its
+    write schedule: the run needs startFrom latestTime and writeControl timeStep, and the
+    controlDict is the tutorial's own again afterwards, byte for byte; the messages for a case
+    folder suggest only what works for one (no --force, which is for scene files)."""
+    case = tmp_path / "column"
+    shutil.copytree(TUTORIALS / "MPPICFoam" / "column", case)
+    control = case / "system" / "controlDict"
+    text = re.sub(r"(?m)^endTime\s+[^;]+;", "endTime 0.008;", control.read_text())
+    control.write_text(re.sub(r"(?m)^writeInterval\s+[^;]+;", "writeInterval 0.004;", text))
+    original = control.read_bytes()
+
+    def ctrl_c(parser):
+        if parser.n_steps == 4:  # written a few steps later, well before the write at 20
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_case(case, progress=ctrl_c, timeout=120)
+    assert control.read_bytes() == original
+    with pytest.raises(CaseHasResults) as refused:
+        run_case(case)
+    assert "--resume" in str(refused.value) and "--force" not in str(refused.value)
+    r = run_case(case, resume=True, timeout=120)
+    assert r.ok, r.diagnosis
+    assert any("writeControl timeStep" in n for n in r.notes), r.notes
+    assert any("startFrom latestTime for this run" in n for n in r.notes)
+    assert control.read_bytes() == original
+    assert (case / "0.004").is_dir() and (case / "0.008").is_dir()
+
+
+@pytest.mark.openfoam
 def test_foreign_tutorial_case_via_cli(tmp_path, of_env):
     """Anyone's case: a copy of the MPPICFoam column tutorial (no mesh, gz-free dictionaries)."""
     case = tmp_path / "column"
