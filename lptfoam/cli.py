@@ -221,8 +221,9 @@ def run(target: str, out: str | None, force: bool, timeout: float | None,
         courant_limit: float, max_subcycles: int, strict: bool) -> None:  # fmt: skip
     """Generate (for a scene file), run and report TARGET (a scene file or a case folder).
 
-    TARGET may be any OpenFOAM case (a tutorial, a hand-made case): lptfoam runs its mesh and
-    preparation steps (a tutorial Allrun's runApplication lines), the solver with live progress,
+    TARGET may be any OpenFOAM case (a tutorial, a hand-made case), or a folder of cases its
+    Allrun runs one after the other (run in that order): lptfoam runs the mesh and preparation
+    steps (a tutorial Allrun's runApplication and plain shell lines), the solver with live progress,
     a wall-clock TIMEOUT and stall detection, and diagnoses the outcome; every step has its own
     log.<step>. Ctrl-C writes the current time and stops; --resume continues from the latest
     complete time. lptfoam never renumbers a mesh: renumberMesh corrupts the barycentric parcel
@@ -246,14 +247,33 @@ def run(target: str, out: str | None, force: bool, timeout: float | None,
             case_dir = case.path
             timeout = timeout if timeout is not None else sc.run.timeout
     else:
-        if not (path / "system" / "controlDict").exists():
-            click.echo(f"{target}: not a scene file nor an OpenFOAM case (no system/controlDict)",
-                       err=True)  # fmt: skip
+        from lptfoam.run.errors import RunRefused
+        from lptfoam.run.multistage import describe, stage_cases
+
+        try:  # a case, or a folder of cases its Allrun runs in order (the hopper)
+            stages = stage_cases(path.resolve())
+        except RunRefused as err:
+            click.echo(str(err), err=True)
             sys.exit(EXIT_BAD_INPUT)
         if out or force:
             click.echo("-o/--force apply to a scene file, not to a case folder", err=True)
             sys.exit(EXIT_BAD_INPUT)
-        case_dir = path.resolve()
+        if len(stages) > 1:
+            click.echo(describe(path.resolve(), stages))
+        for case_dir in stages[:-1]:  # each stage reported; a failed one stops the rest
+            if _run_and_report(case_dir, timeout, stall_timeout, n_procs, resume, courant_limit,
+                               max_subcycles, strict, no_report):  # fmt: skip
+                sys.exit(EXIT_FAILED)
+        case_dir = stages[-1]
+    failed = _run_and_report(case_dir, timeout, stall_timeout, n_procs, resume, courant_limit,
+                             max_subcycles, strict, no_report)  # fmt: skip
+    sys.exit(EXIT_FAILED if failed else 0)
+
+
+def _run_and_report(case_dir: Path, timeout: float | None, stall_timeout: float, n_procs: int,
+                    resume: bool, courant_limit: float, max_subcycles: int, strict: bool,
+                    no_report: bool) -> bool:  # fmt: skip
+    """Run one case with live progress, print its outcome, write its report; True: failed."""
     result = _run_with_progress(case_dir, timeout, stall_timeout, {}, None, n_procs, resume,
                                 courant_limit=courant_limit,
                                 max_subcycles=max_subcycles or None)  # fmt: skip
@@ -285,7 +305,7 @@ def run(target: str, out: str | None, force: bool, timeout: float | None,
             console.print(f"report: {escape(str(report))}")
         except Exception as err:  # a report problem must not hide the run's outcome
             console.print(f"[yellow]report not written[/yellow]: {escape(str(err))}")
-    sys.exit(EXIT_FAILED if failed else 0)
+    return failed
 
 
 def _run_with_progress(case_dir: Path, timeout: float | None, stall_timeout: float,

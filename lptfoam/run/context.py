@@ -66,7 +66,8 @@ def case_context(case: str | Path) -> dict[str, Any]:
 
     Keys (each only when found): ``tau_p`` (Stokes particle response time, s), ``delta_t``,
     ``integration``, ``alpha_packed``, ``packing_model``, ``youngs_modulus``, ``solver``,
-    ``stochastic`` (the sub-models drawing random numbers during the run).
+    ``stochastic`` (the sub-models drawing random numbers during the run), ``n_injectors`` and
+    ``injection_until`` (the latest start of injection plus duration, s).
     """
     case = Path(case)
     ctx: dict[str, Any] = {}
@@ -132,6 +133,7 @@ def _dict_context(case: Path) -> dict[str, Any]:
     d = None
     injections = sub.get("injectionModels", {})
     if isinstance(injections, dict):
+        ctx.update(_injection_window(injections))
         for inj in injections.values():
             if isinstance(inj, dict) and (d := _size_of(inj.get("sizeDistribution"))):
                 break
@@ -143,6 +145,16 @@ def _dict_context(case: Path) -> dict[str, Any]:
     if rho_p and d and rho_c and nu:
         ctx["tau_p"] = rho_p * d * d / (18.0 * rho_c * nu)
     return ctx
+
+
+def _injection_window(injections: dict[str, Any]) -> dict[str, Any]:
+    """``n_injectors`` and ``injection_until`` (the latest SOI + duration; None: unknown)."""
+    until: float | None = 0.0
+    models = [m for m in injections.values() if isinstance(m, dict)]
+    for model in models:
+        soi, duration = _num(model.get("SOI")), _num(model.get("duration")) or 0.0
+        until = None if (soi is None or until is None) else max(until, soi + duration)
+    return {"n_injectors": len(models), "injection_until": until if models else None}
 
 
 #: sub-models that draw from the cloud's random generator as the run goes on (v1912 sources:

@@ -21,6 +21,7 @@ from lptfoam.foam.casedir import INCOMPLETE_DIR
 from .allrun import PrepStep
 from .decompose import _decompose_dict
 from .diagnose import DOUBTED_KINDS, Diagnosis, diagnose
+from .diagnose.empty import empty_cloud
 from .disk import check_space, disk_watch, solver_write_failure, write_failure
 from .live import LiveParser
 from .logparse import LogSummary
@@ -314,6 +315,7 @@ def post(
         written=written_info,
         subcycles_stop=max_subcycles,
     )
+    diag = empty_cloud(diag, summary, ctx, run.end_time)
     rec = run.steps[-1]
     finished = diag.ok or diag.kind in DOUBTED_KINDS  # a result, if a doubted one
     if run.parallel and rec.name == "reconstructPar" and rec.returncode != 0 and finished:
