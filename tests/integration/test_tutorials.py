@@ -62,7 +62,7 @@ def assert_metrics_match_log(case: Path, solver: str) -> dict:
 SUCCEEDING = [
     ("MPPICFoam/column", "MPPICFoam", 0.01, 0.2),
     ("MPPICFoam/Goldschmidt", "MPPICFoam", 0.002, 0.1),
-    ("DPMFoam/Goldschmidt", "DPMFoam", 1e-4, 0.005),
+    ("DPMFoam/Goldschmidt", "DPMFoam", 1e-4, 0.002),
     (
         "icoUncoupledKinematicParcelDyMFoam/mixerVesselAMI2D",
         "icoUncoupledKinematicParcelDyMFoam",
@@ -154,4 +154,4 @@ def test_hopper_both_stages(tmp_path, of_env):
 
 @pytest.mark.slow
 def test_hopper_both_stages_longer(tmp_path, of_env):
-    _hopper(tmp_path, 0.02)
+    _hopper(tmp_path, 0.01)

@@ -25,7 +25,7 @@ def empty_cloud(diag: Diagnosis, summary: LogSummary, ctx: dict[str, Any],
     until = ctx.get("injection_until")
     if ctx["n_injectors"] and (until is None or end_time is None or until > end_time):
         return diag  # parcels are still to come
-    why = ("the cloud has no injection model" if not ctx["n_injectors"]
+    why = ("it has no injection model" if not ctx["n_injectors"]
            else f"its injection ended at {until:g} s")  # fmt: skip
     note = (
         f"the cloud has 0 parcels at the end and {why}: nothing was computed for it; a case"
