@@ -113,7 +113,8 @@ class PrepDecision:
 def decide(case: Path, steps: list[PrepStep], previous: list[dict[str, Any]],
            mesh: str | None) -> list[PrepDecision]:  # fmt: skip
     """Skip what the last preparation did with the same inputs; repeat from the first doubt."""
-    if not previous:
+    if not previous or any(s.kind == "allpre" for s in steps):
+        # lptfoam's own Allpre skips by itself what is already done
         return [PrepDecision(s, True, "") for s in steps]
     by_index = {i: p for i, p in enumerate(previous)}
     out: list[PrepDecision] = []

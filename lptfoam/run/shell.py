@@ -14,6 +14,7 @@ import gzip
 import os
 import re
 import shlex
+import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -75,6 +76,8 @@ def shell_step(line: str, case: Path, env: dict[str, str]) -> ShellStep | str:
         return f"{tokens[0] if tokens else 'empty'}: not one of {', '.join(COMMANDS)}"
     if any(t in _OPERATORS for t in tokens):
         return "more than one command (pipes, lists or input redirection)"
+    if shutil.which(tokens[0], path=env.get("PATH")) is None:
+        return f"{tokens[0]} is not installed (Debian: apt-get install {tokens[0]})"
     words: list[str] = []
     written: list[str] = []
     i = 1

@@ -47,6 +47,11 @@ def test_shell_lines_lptfoam_does_not_run(line, why, tmp_path):
     assert isinstance(found, str) and found.startswith(why), found
 
 
+def test_a_shell_command_that_is_not_installed_is_named(tmp_path):
+    found = shell_step("m4 a.m4 > b", tmp_path, {"PATH": str(tmp_path)})
+    assert found == "m4 is not installed (Debian: apt-get install m4)"
+
+
 def test_shell_line_inputs_and_packed_files(tmp_path):
     (tmp_path / "system").mkdir()
     (tmp_path / "system" / "blockMeshDict.m4.gz").write_bytes(b"")
@@ -148,11 +153,14 @@ def test_changed_blockmeshdict_remeshes_and_resume_is_refused(tmp_path, of_env):
     (case / "Allrun").write_text(
         '#!/bin/sh\ncd "${0%/*}" || exit\n. ${WM_PROJECT_DIR:?}/bin/tools/RunFunctions\n'
         "mkdir -p constant/extra\nsed -i s/Gauss/Gauss/ system/fvSchemes"
-        "\nrunApplication blockMesh\nrunApplication $(getApplication)\n"
+        "\nrunApplication blockMesh\nfind . -name '*.orig' -delete\n"
+        "runApplication $(getApplication)\n"
     )
     (case / "constant" / "g").rename(case / "g.away")  # the solver fails: no gravity
     r1 = run_case(case, timeout=120)
     assert not r1.ok and r1.diagnosis.kind == "fatal_error"
+    assert "the Allrun lines lptfoam did not run may explain it: find . -name '*.orig' -delete" \
+        " (find: not one of" in " ".join(r1.diagnosis.notes)  # fmt: skip
     prep = json.loads((case / RUN_FILE).read_text())["prep"]
     assert [(p["name"], p["status"], p["ok"]) for p in prep] == [
         ("mkdir", "ran", True), ("sed", "ran", True), ("blockMesh", "ran", True)]  # fmt: skip
