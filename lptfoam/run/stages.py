@@ -88,9 +88,9 @@ def _run_prep(run: RunState, decisions: list[PrepDecision]) -> RunResult | None:
                 if d.reason.startswith(verb)]  # fmt: skip
         if told:
             run.note(f"preparation steps {verb}: " + "; ".join(told))
-    if failure is not None:
-        run.finish(failure.diagnosis)  # again: the record now holds the prep entries
-    return failure
+    if failure is not None:  # recorded again: the record now holds the prep entries
+        return run.finish(failure.diagnosis, failure.summary)
+    return None
 
 
 def _run_one(run: RunState, step: PrepStep) -> RunResult | None:

@@ -113,9 +113,16 @@ class RunState:
     def finish(
         self, diag: Diagnosis, summary: LogSummary | None = None, *, merge_series: bool = False
     ) -> RunResult:
-        if not diag.ok and diag.kind != "interrupted" and self.plan.not_run:
-            diag.notes.append("the Allrun lines lptfoam did not run may explain it: "
-                              + " | ".join(self.plan.not_run))  # fmt: skip
+        untold = "the Allrun lines lptfoam did not run may explain it: " + " | ".join(
+            self.plan.not_run
+        )
+        if (
+            not diag.ok
+            and diag.kind != "interrupted"
+            and self.plan.not_run
+            and (untold not in diag.notes)
+        ):
+            diag.notes.append(untold)
         result = RunResult(str(self.case), self.solver, self.steps, diag,
                            time.monotonic() - self.t0, summary, self.n_procs,
                            self.resumed_from, list(self.notes), self.prep,

@@ -159,8 +159,11 @@ def test_changed_blockmeshdict_remeshes_and_resume_is_refused(tmp_path, of_env):
     (case / "constant" / "g").rename(case / "g.away")  # the solver fails: no gravity
     r1 = run_case(case, timeout=120)
     assert not r1.ok and r1.diagnosis.kind == "fatal_error"
-    assert "the Allrun lines lptfoam did not run may explain it: find . -name '*.orig' -delete" \
-        " (find: not one of" in " ".join(r1.diagnosis.notes)  # fmt: skip
+    told = [n for n in r1.diagnosis.notes if "lptfoam did not run" in n]
+    assert len(told) == 1 and told[0].startswith(
+        "the Allrun lines lptfoam did not run may explain it: find . -name '*.orig' -delete"
+        " (find: not one of"
+    )
     prep = json.loads((case / RUN_FILE).read_text())["prep"]
     assert [(p["name"], p["status"], p["ok"]) for p in prep] == [
         ("mkdir", "ran", True), ("sed", "ran", True), ("blockMesh", "ran", True)]  # fmt: skip
@@ -201,6 +204,7 @@ def test_cyclone_rerun_never_succeeds_on_a_stale_mesh(tmp_path, of_env, monkeypa
     case = _short(TUTORIALS / "MPPICFoam" / "cyclone", tmp_path / "cyclone", "0.002")
     monkeypatch.setenv("FOAM_TUTORIALS", str(tmp_path / "nowhere"))
     r1 = run_case(case, timeout=300)
+    assert r1.prep and r1.prep == json.loads((case / RUN_FILE).read_text())["prep"]
     assert not r1.ok and r1.diagnosis.message.startswith(
         "Allrun line `cp $FOAM_TUTORIALS/resources/geometry/cyclone.stl.gz constant/triSurface`"
         " failed (exit 1): cp: cannot stat"
@@ -211,7 +215,8 @@ def test_cyclone_rerun_never_succeeds_on_a_stale_mesh(tmp_path, of_env, monkeypa
     assert not (case / "log.MPPICFoam").exists()
     monkeypatch.delenv("FOAM_TUTORIALS")  # lptfoam finds Debian's tutorials itself
     r2 = run_case(case, timeout=300)
-    assert [s.name for s in r2.steps][:3] == ["cp", "blockMesh", "snappyHexMesh"]
+    assert [s.name for s in r2.steps] == ["cp", "blockMesh", "snappyHexMesh", "MPPICFoam"]
+    assert r2.diagnosis.kind == "divergence"  # as the shipped cyclone does in v1912
     assert (case / "constant" / "triSurface" / "cyclone.stl.gz").is_file()
     assert r2.prep[0]["reason"] == "repeated: it did not succeed in the last run (failed)"
     assert "Selecting" in (case / "log.MPPICFoam").read_text()
