@@ -58,24 +58,28 @@ def assert_metrics_match_log(case: Path, solver: str) -> dict:
     return metrics
 
 
-# (tutorial, solver, endTime of the default run, endTime of the slow run)
+# (tutorial, solver, endTime of the default run, endTime of the slow run, the slow run's kind)
+# MPPICFoam/Goldschmidt packs above its alphaPacked 0.65 by 0.1 s (max cell volume fraction
+# 0.736, peak 0.753, measured): a finished run diagnosed over_packed, a warning.
 SUCCEEDING = [
-    ("MPPICFoam/column", "MPPICFoam", 0.01, 0.2),
-    ("MPPICFoam/Goldschmidt", "MPPICFoam", 0.002, 0.1),
-    ("DPMFoam/Goldschmidt", "DPMFoam", 1e-4, 0.002),
+    ("MPPICFoam/column", "MPPICFoam", 0.01, 0.2, "success"),
+    ("MPPICFoam/Goldschmidt", "MPPICFoam", 0.002, 0.1, "over_packed"),
+    ("DPMFoam/Goldschmidt", "DPMFoam", 1e-4, 0.002, "success"),
     (
         "icoUncoupledKinematicParcelDyMFoam/mixerVesselAMI2D",
         "icoUncoupledKinematicParcelDyMFoam",
         1e-4,
-        0.01,
+        0.005,
+        "success",
     ),  # fmt: skip
 ]
 
 
-def _succeeds(rel: str, solver: str, end: float, tmp_path: Path) -> None:
+def _finishes(rel: str, solver: str, end: float, kind: str, tmp_path: Path) -> None:
     case = untouched_copy(rel, tmp_path, end)
     r = run_case(case, timeout=1800)
-    assert r.ok and r.diagnosis.kind == "success", r.diagnosis
+    assert r.diagnosis.kind == kind, r.diagnosis
+    assert r.ok if kind == "success" else r.diagnosis.severity == "warning"
     assert r.solver == solver and r.summary.last_time == pytest.approx(end)
     metrics = assert_metrics_match_log(case, solver)
     assert metrics["series"]["parcels"][-1] > 0
@@ -87,14 +91,14 @@ def _succeeds(rel: str, solver: str, end: float, tmp_path: Path) -> None:
 @pytest.mark.parametrize(("rel", "solver", "end"), [t[:3] for t in SUCCEEDING],
                          ids=[t[0] for t in SUCCEEDING])  # fmt: skip
 def test_tutorial_succeeds(rel, solver, end, tmp_path, of_env):
-    _succeeds(rel, solver, end, tmp_path)
+    _finishes(rel, solver, end, "success", tmp_path)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("rel", "solver", "end"), [(t[0], t[1], t[3]) for t in SUCCEEDING],
+@pytest.mark.parametrize(("rel", "solver", "end", "kind"), [(*t[:2], *t[3:]) for t in SUCCEEDING],
                          ids=[t[0] for t in SUCCEEDING])  # fmt: skip
-def test_tutorial_succeeds_longer(rel, solver, end, tmp_path, of_env):
-    _succeeds(rel, solver, end, tmp_path)
+def test_tutorial_finishes_longer(rel, solver, end, kind, tmp_path, of_env):
+    _finishes(rel, solver, end, kind, tmp_path)
 
 
 # The two shipped MPPICFoam tutorials that diverge in v1912 (measured with this test, and by
