@@ -45,6 +45,7 @@ class _StepPlan:
     post: list[tuple[str, list[str]]]  # after a successful solver run
     notes: list[str]
     not_run: list[str] = field(default_factory=list)  # Allrun lines lptfoam cannot run, and why
+    parallel: bool = False  # the Allrun runs the solver with runParallel
 
 
 _IGNORED = re.compile(
@@ -194,6 +195,7 @@ def _plan_allrun(case: Path, lines: list[str], solver: str, env: dict[str, str])
             name, command = found
             if command[0] == solver:
                 seen_solver = True
+                plan.parallel = words[0] == "runParallel"
             elif command[0] in _MESH_MANAGED:
                 continue  # lptfoam decomposes and reconstructs itself (--np)
             elif seen_solver:

@@ -156,6 +156,9 @@ def _start(
         n_procs = len(procs)
         notes.append(f"the newest results are decomposed: resuming on {n_procs} processes")
     parallel = n_procs > 1
+    if plan.parallel and not parallel:
+        notes.append("its Allrun runs the solver in parallel (runParallel): lptfoam runs it"
+                     " serially unless asked for --np N")  # fmt: skip
     _check_renumber(case, plan, parallel)
     if parallel and resume and proc_times and len(procs) != n_procs:
         raise RunRefused(

@@ -34,6 +34,7 @@ def test_a_stage_takes_its_steps_from_its_block_of_the_parents_allrun():
         ("mapFields", "../hopperInitialState", "-sourceTime", "latestTime"),
     ]
     assert "../hopperInitialState" in plan.pre[2].inputs  # a rerun of stage 1 remaps
+    assert plan.parallel  # runParallel $(getApplication): said, lptfoam runs serially
     plan = _plan_steps(HOPPER / "hopperInitialState", "icoUncoupledKinematicParcelFoam")
     assert [s.command for s in plan.pre] == [("blockMesh",)] and plan.post == []
     assert not plan.not_run  # rm -f log.reconstructPar is the Allrun's own bookkeeping
