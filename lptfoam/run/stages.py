@@ -336,13 +336,15 @@ def post(
                 )  # fmt: skip
                 break
     if step.timed_out:
-        latest = _time_dirs(case)
-        at = latest[-1][1] if latest and latest[-1][0] > run.start_time else None
+        latest = [t for t in _time_dirs(case) if t[0] > run.start_time]
+        now = summary.last_time
+        current = bool(latest) and now is not None and math.isclose(latest[-1][0], now)
         run.note(
-            f"at the timeout {run.solver} wrote the current time {at} and stopped:"
+            f"at the timeout {run.solver} wrote the current time {latest[-1][1]} and stopped:"
             f" continue with lptfoam run {case} --resume"
-            if at is not None
-            else "the solver was stopped at the timeout before it wrote a time"
+            if current
+            else "the solver did not write the current time before it was stopped at the"
+            " timeout" + (f"; --resume continues from {latest[-1][1]}" if latest else "")
         )
     if run.resumed_from is not None and run.clouds:
         drawn = ctx.get("stochastic")
