@@ -224,8 +224,11 @@ def _has_mesh(case: Path) -> bool:
     return any((case / "constant" / "polyMesh" / f).exists() for f in ("faces", "faces.gz"))
 
 
-def _plan_steps(case: Path, solver: str, env: dict[str, str] | None = None) -> _StepPlan:
-    """What to run besides the solver (``env``: the utilities' environment, for shell lines)."""
+def _plan_steps(
+    case: Path, solver: str, env: dict[str, str] | None = None, made: frozenset[str] = frozenset()
+) -> _StepPlan:
+    """What to run besides the solver (``env``: the utilities' environment, for shell lines;
+    ``made``: the steps the last run record holds, which lptfoam took again to check them)."""
     lines = None if (case / PLAN_FILE).exists() else _case_lines(case)
     if (case / PLAN_FILE).exists() and (case / "Allpre").is_file():
         # lptfoam's own case: Allpre makes the mesh and runs the precursor (if any); it skips
@@ -234,9 +237,11 @@ def _plan_steps(case: Path, solver: str, env: dict[str, str] | None = None) -> _
     plan = _plan_allrun(case, lines, solver, env or {}) if lines is not None else None
     if plan is None:
         plan = _StepPlan([], [], [])
-        if not (case / "0").exists() and (case / "0.orig").is_dir():
+        if (case / "0.orig").is_dir() and (not (case / "0").exists() or "restore0Dir" in made):
             plan.pre.append(PrepStep("restore0Dir", ("restore0Dir",), "restore0", "", ("0.orig",)))
-    if not any(s.kind == "openfoam" for s in plan.pre) and not _has_mesh(case):
+    if not any(s.kind == "openfoam" for s in plan.pre) and (
+        not _has_mesh(case) or "blockMesh" in made  # lptfoam made this mesh: is it current?
+    ):
         for d in ("system", "constant/polyMesh"):
             if any((case / d / f).exists() for f in ("blockMeshDict", "blockMeshDict.gz")):
                 inputs = ("system/blockMeshDict", "constant/polyMesh/blockMeshDict")

@@ -147,7 +147,8 @@ def _start(
         raise RunRefused(f"{case}: system/controlDict has no 'application'")
     start_time = _num(control.get("startTime")) or 0.0
     clouds = cloud_names(case)
-    plan = _plan_steps(case, solver, env)
+    made = frozenset(str(p.get("name")) for p in previous_prep(case)[0])
+    plan = _plan_steps(case, solver, env, made)
     notes += plan.notes
     procs = _processor_dirs(case)
     proc_times = [t for t in _common_times(procs) if t[0] > start_time] if procs else []

@@ -196,6 +196,24 @@ def test_changed_blockmeshdict_remeshes_and_resume_is_refused(tmp_path, of_env):
 
 
 @pytest.mark.openfoam
+def test_a_case_without_allrun_remeshes_a_changed_blockmeshdict(tmp_path, of_env):
+    """The column tutorial as shipped (no Allrun): lptfoam made its mesh, so a rerun checks
+    that mesh against the blockMeshDict instead of taking any existing mesh as current."""
+    case = _short(TUTORIALS / "MPPICFoam" / "column", tmp_path / "column", "0.002")
+    assert run_case(case, timeout=120).ok
+    cells = _cells(case)
+    shutil.rmtree(case / "0.002")
+    r = run_case(case, timeout=120)
+    assert r.ok and [s.name for s in r.steps] == ["MPPICFoam"]  # unchanged: not remeshed
+    shutil.rmtree(case / "0.002")
+    bmd = case / "system" / "blockMeshDict"
+    bmd.write_text(bmd.read_text().replace("(1 1 40)", "(1 1 44)"))
+    r = run_case(case, timeout=120)
+    assert r.ok and [s.name for s in r.steps] == ["blockMesh", "MPPICFoam"]
+    assert _cells(case) == cells * 44 // 40 == _owner_cells(case)
+
+
+@pytest.mark.openfoam
 def test_cyclone_rerun_never_succeeds_on_a_stale_mesh(tmp_path, of_env, monkeypatch):
     """Issue 15's cyclone scenario: the STL is missing, so preparation fails; once it can be
     copied the rerun repeats cp, blockMesh and snappyHexMesh (never the bare blockMesh box) and
