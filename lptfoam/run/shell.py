@@ -56,9 +56,12 @@ def _expand(word: str, env: dict[str, str]) -> str | None:
     return None if missing else out
 
 
-def _inside(path: str, case: Path) -> bool:
-    full = Path(os.path.normpath(case / path))
-    return full == case or case in full.parents
+def _inside(path: str, case: Path, *, or_case: bool = True) -> bool:
+    """``path`` (links resolved) is in the case folder, or is the folder itself if ``or_case``
+    (a destination: ``cp x .``; never for what is removed or moved: ``rm -rf .``)."""
+    root = Path(os.path.realpath(case))
+    full = Path(os.path.realpath(case / path))
+    return (or_case and full == root) or root in full.parents
 
 
 def shell_step(line: str, case: Path, env: dict[str, str]) -> ShellStep | str:
@@ -97,20 +100,21 @@ def shell_step(line: str, case: Path, env: dict[str, str]) -> ShellStep | str:
                        - set(env))  # fmt: skip
         return f"${', $'.join(unset)} not set"
     args = [w for w in expanded[: len(words)] if w is not None]
+    script = ("-e", "-f") if tokens[0] == "sed" else ()  # sed's options that take a script
     files = [a for k, a in enumerate(args)
-             if not a.startswith("-") and not (k and args[k - 1] in ("-e", "-f"))]  # fmt: skip
+             if not a.startswith("-") and not (k and args[k - 1] in script)]  # fmt: skip
     written = [w for w in expanded[len(words) :] if w is not None]
     rule = COMMANDS[tokens[0]]
-    if rule == "last" and files:
-        written.append(files[-1])
-    elif rule == "all" and not (tokens[0] in ("gzip", "gunzip") and "-c" in args):
+    dest = files[-1:] if rule == "last" else []  # cp/ln's destination: the case folder will do
+    if rule == "all" and not (tokens[0] in ("gzip", "gunzip") and "-c" in args):
         written += files
     elif rule == "files":  # sed: the script is the first word unless -e or -f gives it
         files = files if {"-e", "-f"} & set(args) else files[1:]
         written += files if any(a.startswith("-i") for a in args) else []
     elif tokens[0] == "echo":
         files = []  # its words are text, not files
-    outside = [w for w in written if not _inside(w, case)]
+    outside = [w for w in written if not _inside(w, case, or_case=False)]
+    outside += [w for w in dest if not _inside(w, case)]
     if outside:
         return f"writes outside the case folder ({', '.join(outside)})"
     packed = tuple(f for f in files if _inside(f, case) and not (case / f).exists()

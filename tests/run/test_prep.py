@@ -33,6 +33,9 @@ ENV = {"FOAM_TUTORIALS": "/usr/share/doc/openfoam-examples/examples", "HOME": "/
     [
         ("cp constant/a /etc/passwd", "writes outside the case folder (/etc/passwd)"),
         ("rm -rf ../other", "writes outside the case folder (../other)"),
+        ("rm -rf .", "writes outside the case folder (.)"),
+        ("mv constant/x /tmp", "writes outside the case folder (/tmp)"),
+        ("rm -f link/passwd", "writes outside the case folder (link/passwd)"),
         ("m4 a.m4 > $HOME/x", "writes outside the case folder (/root/x)"),
         ("sed -i s/a/b/ ../x", "writes outside the case folder (../x)"),
         ("cat a | sh", "more than one command (pipes, lists or input redirection)"),
@@ -43,6 +46,7 @@ ENV = {"FOAM_TUTORIALS": "/usr/share/doc/openfoam-examples/examples", "HOME": "/
     ],
 )
 def test_shell_lines_lptfoam_does_not_run(line, why, tmp_path):
+    (tmp_path / "link").symlink_to("/etc")  # a link out of the case counts as outside
     found = shell_step(line, tmp_path, ENV)
     assert isinstance(found, str) and found.startswith(why), found
 
@@ -59,6 +63,7 @@ def test_shell_line_inputs_and_packed_files(tmp_path):
     assert not isinstance(m4, str)
     # the redirection's target is an output, not an input; the .m4 exists only gzipped
     assert m4.inputs == ("system/blockMeshDict.m4",) and m4.packed == ("system/blockMeshDict.m4",)
+    assert not isinstance(shell_step("cp system/a .", tmp_path, ENV), str)  # into the case
     sed = shell_step("sed -i -e s/a/b/ system/blockMeshDict.m4", tmp_path, ENV)
     assert not isinstance(sed, str) and sed.name == "sed"
     cp = shell_step("cp $FOAM_TUTORIALS/resources/geometry/cyclone.stl.gz constant", tmp_path, ENV)
