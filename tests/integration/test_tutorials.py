@@ -69,7 +69,7 @@ SUCCEEDING = [
         "icoUncoupledKinematicParcelDyMFoam/mixerVesselAMI2D",
         "icoUncoupledKinematicParcelDyMFoam",
         1e-4,
-        0.005,
+        0.002,  # ~1.2 s per step (AMI): 0.01 s took 17 min on a loaded machine
         "success",
     ),  # fmt: skip
 ]

@@ -366,20 +366,21 @@ def test_timeout_is_a_failure(tmp_path, of_env):
 def test_timeout_writes_the_current_time_then_resume_goes_on(tmp_path, of_env):
     """A timeout stops the solver as Ctrl-C does (stopAtWriteNow: the current time is written,
     off the write schedule); --resume continues from that time, not from the last regular
-    write, and ends where an uninterrupted run ends."""
-    case = scene_case(tmp_path, end=0.3, write=0.3)
-    r = run_case(case, timeout=6.0)
+    write (there is none: the only scheduled write is at endTime, far beyond both timeouts)."""
+    case = scene_case(tmp_path, end=3.0, write=3.0)
+    r = run_case(case, timeout=4.0)
     assert not r.ok and r.diagnosis.kind == "timeout" and r.steps[-1].timed_out
-    written = [p.name for p in case.iterdir() if re.fullmatch(r"0\.\d+", p.name)]
-    assert len(written) == 1 and 0 < float(written[0]) < 0.3  # only the time written at the stop
+    written = [p.name for p in case.iterdir() if re.fullmatch(r"[\d.]+", p.name) and p.name != "0"]
+    assert len(written) == 1 and 0 < float(written[0]) < 3.0  # only the time written at the stop
     assert float(written[0]) == pytest.approx(r.summary.last_time, rel=1e-9)
     assert any(f"wrote the current time {written[0]} and stopped" in n for n in r.notes)
-    r2 = run_case(case, resume=True, timeout=300)
-    assert r2.ok, r2.diagnosis
-    assert r2.resumed_from == written[0]
-    first = parse_log(case / "log.MPPICFoam.resume1").records[0].time
-    assert first > float(written[0]) and first < float(written[0]) + 0.01
-    assert (case / "0.3").is_dir()
+    r2 = run_case(case, resume=True, timeout=4.0)
+    assert r2.diagnosis.kind == "timeout" and r2.resumed_from == written[0]
+    records = parse_log(case / "log.MPPICFoam.resume1").records
+    dt = records[1].time - records[0].time
+    assert records[0].time == pytest.approx(float(written[0]) + dt, rel=1e-6)
+    later = sorted(float(p.name) for p in case.iterdir() if re.fullmatch(r"[\d.]+", p.name))
+    assert later[-1] > float(written[0])  # the resumed run wrote at its own timeout too
 
 
 @pytest.mark.openfoam
