@@ -15,10 +15,11 @@ command -v MPPICFoam >/dev/null 2>&1 || need_apt=1
 [ -d /usr/share/doc/openfoam-examples/examples ] || need_apt=1
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need_apt=1
 command -v cc >/dev/null 2>&1 || need_apt=1   # compiles lptfoam's ASCII parser (optional)
+command -v m4 >/dev/null 2>&1 || need_apt=1   # some tutorials' Allrun (mixerVesselAMI2D) run m4
 if [ "$need_apt" = 1 ]; then
     $SUDO apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq \
-        openfoam openfoam-examples openmpi-bin python3 python3-venv python3-pip gcc libc6-dev \
+        openfoam openfoam-examples openmpi-bin python3 python3-venv python3-pip gcc libc6-dev m4 \
         >/dev/null
 fi
 

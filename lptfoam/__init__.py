@@ -32,6 +32,8 @@ _WHERE = {
     "advise": "advisor.advise",
     "write_case": "case.writer",
     "run_case": "run.runner",
+    "stage_cases": "run.multistage",
+    "describe_stages": "run.multistage",
     "load_results": "results.case_results",
     "compute_metrics": "report.metrics",
     "write_report": "report.html",
@@ -81,6 +83,7 @@ if TYPE_CHECKING:  # for type checkers and IDEs: the eager imports
     from .report.metrics import compute_metrics
     from .results.case_results import Results, load_results
     from .run.errors import CaseHasResults, RunRefused
+    from .run.multistage import describe_stages, stage_cases
     from .run.openfoam import SOLVERS, OpenFOAMNotFound, check_supported, find_openfoam
     from .run.record import RunResult
     from .run.runner import run_case
@@ -125,6 +128,7 @@ __all__ = [
     "bundled_cases",
     "check_supported",
     "compute_metrics",
+    "describe_stages",
     "describe_target",
     "export_case",
     "find_openfoam",
@@ -134,6 +138,7 @@ __all__ = [
     "parse_version",
     "read_control",
     "run_case",
+    "stage_cases",
     "write_case",
     "write_report",
 ]

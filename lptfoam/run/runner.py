@@ -39,15 +39,16 @@ from pathlib import Path
 from typing import Any
 
 from lptfoam.foam.atomic import WriteFailed, classify
-from lptfoam.foam.casedir import common_times, list_processor_dirs
+from lptfoam.foam.casedir import PLAN_FILE, common_times, list_processor_dirs
 from lptfoam.foam.dictionary import read_control
 
-from .allrun import _check_renumber, _plan_steps
+from .allrun import _check_renumber, _plan_steps, _StepPlan
 from .context import _num, case_context, cloud_names
 from .disk import write_failure
 from .errors import CaseHasResults, RunRefused
 from .live import LiveParser
 from .openfoam import OpenFOAM, check_supported, find_openfoam
+from .prep import decide, previous_prep
 from .process import StepResult, run_step
 from .record import RunResult
 from .stages import post, prepare, solve
@@ -113,6 +114,7 @@ def run_case(
             raise
         return run.finish(write_failure(failure, "the run could not go on", run.case))
     finally:
+        run.restore_control()  # a resume's startFrom (and write schedule), byte for byte
         run.settle()
 
 
@@ -145,7 +147,8 @@ def _start(
         raise RunRefused(f"{case}: system/controlDict has no 'application'")
     start_time = _num(control.get("startTime")) or 0.0
     clouds = cloud_names(case)
-    plan = _plan_steps(case, solver)
+    made = frozenset(str(p.get("name")) for p in previous_prep(case)[0])
+    plan = _plan_steps(case, solver, env, made)
     notes += plan.notes
     procs = list_processor_dirs(case, refuse_collated=False)
     proc_times = [t for t in common_times(procs) if t[0] > start_time] if procs else []
@@ -154,6 +157,9 @@ def _start(
         n_procs = len(procs)
         notes.append(f"the newest results are decomposed: resuming on {n_procs} processes")
     parallel = n_procs > 1
+    if plan.parallel and not parallel:
+        notes.append("its Allrun runs the solver in parallel (runParallel): lptfoam runs it"
+                     " serially unless asked for --np N")  # fmt: skip
     _check_renumber(case, plan, parallel)
     if parallel and resume and proc_times and len(procs) != n_procs:
         raise RunRefused(
@@ -162,10 +168,17 @@ def _start(
         )
     written = proc_times if (parallel and proc_times) else times
     if written and not resume:
+        redo = (
+            "regenerate the case (lptfoam run SCENE --force)"
+            if (case / PLAN_FILE).exists()
+            else f"remove its time folders after {control.get('startTime', 0)} to run it again"
+        )
         raise CaseHasResults(
             f"{case} already has results up to t = {written[-1][1]}: resume them with"
-            " --resume, or regenerate the case (lptfoam run SCENE --force)"
+            f" --resume, or {redo}"
         )
+    if written and resume:
+        _check_prep_unchanged(case, plan)
     run = RunState(
         case=case, solver=solver, control=control, env=env, t0=t0, start_time=start_time,
         end_time=_num(control.get("endTime")), n_procs=n_procs, resume=resume, plan=plan,
@@ -178,3 +191,14 @@ def _start(
     for n in notes:
         run.event("note", text=n)
     return run
+
+
+def _check_prep_unchanged(case: Path, plan: _StepPlan) -> None:
+    """Refuse to resume results computed on a mesh the preparation would now change."""
+    for d in decide(case, plan.pre, *previous_prep(case)):
+        if d.reason.startswith("repeated"):
+            raise RunRefused(
+                f"{case}: not resumed: {d.step.name} would be {d.reason} (the written times"
+                " belong to the case as it was prepared then); undo the change, or remove the"
+                " time folders and run the case again from the start"
+            )

@@ -7,7 +7,6 @@ had already finished).
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import math
 import os
@@ -16,18 +15,20 @@ import time
 from collections.abc import Callable
 from functools import partial
 from pathlib import Path
-from typing import Any
 
 from lptfoam.foam.casedir import INCOMPLETE_DIR, common_times, list_processor_dirs
-from lptfoam.foam.dictionary import set_control
 
+from .allrun import PrepStep
 from .decompose import _decompose_dict
 from .diagnose import DOUBTED_KINDS, Diagnosis, diagnose
+from .diagnose.empty import empty_cloud
 from .disk import check_space, disk_watch, solver_write_failure, write_failure
 from .live import LiveParser
 from .logparse import LogSummary
+from .prep import PrepDecision, decide, mesh_print, prep_entry, previous_prep
 from .process import STOP_SIGNAL, StepResult, _graceful_stop, run_step
 from .record import RunResult
+from .shell import unpack_named
 from .state import ProgressCallback, RunState, preload_post_run
 from .timefolders import (
     _aligned_writes,
@@ -58,15 +59,53 @@ def prepare(run: RunState) -> RunResult | None:
     if full is not None:
         what = "not resumed" if run.resume else "not started"
         return run.finish(write_failure(full, what, run.case))
-    if run.resume:
+    decisions = decide(run.case, run.plan.pre, *previous_prep(run.case))
+    written = run.proc_times or [t for t in _time_dirs(run.case) if t[0] > run.start_time]
+    if run.resume and (written or not any(d.run for d in decisions)):
+        run.prep, run.prep_mesh = previous_prep(run.case)  # carried on for the next rerun
         return resume_point(run)
-    if run.plan.restore0:
+    return _run_prep(run, decisions)
+
+
+def _run_prep(run: RunState, decisions: list[PrepDecision]) -> RunResult | None:
+    """Run the steps the decisions say, stop at the first failure; record every step."""
+    outcome: list[tuple[PrepDecision, str, bool]] = []
+    failure: RunResult | None = None
+    for d in decisions:
+        if failure is not None:
+            outcome.append((d, "not run", False))
+        elif not d.run:
+            outcome.append((d, "skipped", True))
+        else:
+            failure = _run_one(run, d.step)
+            outcome.append((d, "failed" if failure is not None else "ran", failure is None))
+    run.prep = [prep_entry(run.case, d, status, ok) for d, status, ok in outcome]
+    run.prep_mesh = mesh_print(run.case)
+    for verb in ("skipped", "repeated"):
+        told = [f"{d.step.name} ({d.reason.split(': ', 1)[1]})" for d in decisions
+                if d.reason.startswith(verb)]  # fmt: skip
+        if told:
+            run.note(f"preparation steps {verb}: " + "; ".join(told))
+    if failure is not None:  # recorded again: the record now holds the prep entries
+        return run.finish(failure.diagnosis, failure.summary)
+    return None
+
+
+def _run_one(run: RunState, step: PrepStep) -> RunResult | None:
+    """Run one preparation step; a result: it failed (diagnosed)."""
+    if step.kind == "restore0":
+        shutil.rmtree(run.case / "0", ignore_errors=True)
         _copy_tree(run.case / "0.orig", run.case / "0")
         run.notes.append("0.orig copied to 0 (restore0Dir)")
-    for name, command in run.plan.pre:
-        step = run.util(name, command, 1800)
-        if step.returncode != 0 or step.timed_out:
-            return run.failed(step)
+        return None
+    if step.kind == "shell":
+        unpacked = unpack_named(run.case, step.line, run.env)
+        if unpacked:
+            run.note(f"unpacked {', '.join(unpacked)} from .gz for `{step.line}` (Debian ships"
+                     " tutorial files gzipped)")  # fmt: skip
+    result = run.util(step.name, list(step.command), 1800)
+    if result.returncode != 0 or result.timed_out:
+        return run.failed(result, step.line if step.kind == "shell" else "")
     return None
 
 
@@ -86,8 +125,11 @@ def resume_point(run: RunState) -> RunResult | None:
     latest = [t for t in remaining if t[0] > start_time]
     run.resumed_from = latest[-1][1] if latest else None
     if str(run.control.get("startFrom", "latestTime")) != "latestTime":
-        set_control(case, startFrom="latestTime")
-        run.notes.append("controlDict startFrom set to latestTime")
+        run.edit_control(startFrom="latestTime")
+        run.notes.append(
+            "controlDict startFrom latestTime for this run (the file is restored byte for byte"
+            " when the run ends)"
+        )
     end_time = run.end_time
     if latest and end_time is not None and latest[-1][0] >= end_time * (1 - 1e-9):
         diag = Diagnosis(
@@ -160,21 +202,20 @@ def _line_watch(
     return on_line
 
 
-def _align_resumed_writes(run: RunState) -> dict[str, Any]:
-    """Keep an uninterrupted run's write times after a resume; the entries to restore."""
+def _align_resumed_writes(run: RunState) -> None:
+    """Keep an uninterrupted run's write times after a resume (the controlDict is restored
+    when the solver ends)."""
     if not (run.resume and run.resumed_from is not None):
-        return {}
+        return
     align = _aligned_writes(run.control, float(run.resumed_from), run.start_time)
     if not align:
-        return {}
-    restore = {k: run.control[k] for k in align}
-    set_control(run.case, **align)
+        return
+    run.edit_control(**align)
     run.note(
         f"resumed from {run.resumed_from}, off the write schedule: writeControl timeStep,"
         f" writeInterval {align['writeInterval']} during the run (same write times as"
         " an uninterrupted run), restored afterwards"
     )
-    return restore
 
 
 def solve(
@@ -192,7 +233,7 @@ def solve(
     case, solver = run.case, run.solver
     parser = LiveParser(run.end_time)
     log_name = solver if not run.resume else f"{solver}.resume{_next_resume_index(case, solver)}"
-    restore = _align_resumed_writes(run)
+    _align_resumed_writes(run)
     run.event("step_start", name=log_name, command=command, solver=True)
     run.background("lptfoam-preload", preload_post_run)
     try:
@@ -200,10 +241,10 @@ def solve(
                         stall_timeout=run.stall_timeout,
                         on_line=_line_watch(parser, progress, courant_limit, max_subcycles),
                         on_interrupt=_graceful_stop(grace),
+                        on_timeout=_graceful_stop(grace),
                         watch=partial(disk_watch, case))  # fmt: skip
     except KeyboardInterrupt:
-        if restore:
-            set_control(case, **restore)
+        run.restore_control()
         summary = parser.finish()
         latest = (
             common_times(run.procs or list_processor_dirs(case, refuse_collated=False))
@@ -222,9 +263,7 @@ def solve(
         run.finish(diag, summary, merge_series=run.resume)
         raise
     finally:
-        if restore:
-            with contextlib.suppress(Exception):
-                set_control(case, **restore)
+        run.restore_control()
     run.steps.append(step)
     run.event("step_end", name=log_name, returncode=step.returncode, wall_time=step.wall_time)
     summary = parser.finish()
@@ -276,6 +315,7 @@ def post(
         written=written_info,
         subcycles_stop=max_subcycles,
     )
+    diag = empty_cloud(diag, summary, ctx, run.end_time)
     rec = run.steps[-1]
     finished = diag.ok or diag.kind in DOUBTED_KINDS  # a result, if a doubted one
     if run.parallel and rec.name == "reconstructPar" and rec.returncode != 0 and finished:
@@ -295,6 +335,17 @@ def post(
                     cause=f"see log.{name}", suggestion="fix the utility's dictionary and rerun",
                 )  # fmt: skip
                 break
+    if step.timed_out:
+        latest = [t for t in _time_dirs(case) if t[0] > run.start_time]
+        now = summary.last_time
+        current = bool(latest) and now is not None and math.isclose(latest[-1][0], now)
+        run.note(
+            f"at the timeout {run.solver} wrote the current time {latest[-1][1]} and stopped:"
+            f" continue with lptfoam run {case} --resume"
+            if current
+            else "the solver did not write the current time before it was stopped at the"
+            " timeout" + (f"; --resume continues from {latest[-1][1]}" if latest else "")
+        )
     if run.resumed_from is not None and run.clouds:
         drawn = ctx.get("stochastic")
         by = f" (drawn here by {', '.join(drawn)})" if drawn else ""

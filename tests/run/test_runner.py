@@ -21,13 +21,14 @@ import pytest
 from lptfoam.advisor.advise import advise
 from lptfoam.case.writer import write_case
 from lptfoam.foam.casedir import RUN_FILE, SERIES_FILE
-from lptfoam.run.allrun import _allrun_lines, _check_renumber, _plan_steps
+from lptfoam.run.allrun import _check_renumber, _plan_steps
 from lptfoam.run.context import case_context
 from lptfoam.run.diagnose import diagnose
 from lptfoam.run.errors import CaseHasResults, RunRefused
 from lptfoam.run.logparse import parse_log, read_series_json
 from lptfoam.run.process import run_step
 from lptfoam.run.runner import run_case
+from lptfoam.run.shell import COMMANDS
 from lptfoam.run.timefolders import _aligned_writes, _incomplete_times, quarantine_incomplete
 from lptfoam.scene import parse_scene
 
@@ -134,21 +135,31 @@ HEAD = (
 
 
 def test_tutorial_allrun_steps(tmp_path):
+    """The Allrun's lines in their order: restore0Dir, utilities, plain shell lines (cp)."""
     case = _tutorial_like(
         tmp_path / "c",
         HEAD + "./Allrun.pre\nrunApplication decomposePar\nrunParallel $(getApplication)\n"
         "runApplication reconstructPar -latestTime\nrunApplication foamToVTK -latestTime\n",
         pre=HEAD + "restore0Dir\nrunApplication blockMesh\nrunApplication -s zone \\\n"
-        "    topoSet -dict system/zone.topoSet\ncp $FOAM_TUTORIALS/x.stl constant/\n",
+        "    topoSet -dict system/zone.topoSet\ncp $FOAM_TUTORIALS/x.stl constant/\n"
+        "find . -name '*.orig' | xargs rm\n",
     )
-    cmds, unknown = _allrun_lines(case / "Allrun")
-    assert unknown == ["cp $FOAM_TUTORIALS/x.stl constant/"]
-    plan = _plan_steps(case, "MPPICFoam")
-    assert plan.restore0
-    assert plan.pre == [("blockMesh", ["blockMesh"]),
-                        ("topoSet.zone", ["topoSet", "-dict", "system/zone.topoSet"])]  # fmt: skip
+    plan = _plan_steps(case, "MPPICFoam", {"FOAM_TUTORIALS": "/t"})
+    assert [(s.name, s.kind, s.command) for s in plan.pre] == [
+        ("restore0Dir", "restore0", ("restore0Dir",)),
+        ("blockMesh", "openfoam", ("blockMesh",)),
+        ("topoSet.zone", "openfoam", ("topoSet", "-dict", "system/zone.topoSet")),
+        ("cp", "shell", ("sh", "-c", "cp $FOAM_TUTORIALS/x.stl constant/")),
+    ]
+    assert plan.pre[2].inputs == ("system/topoSetDict", "system/zone.topoSet")
+    assert plan.pre[3].inputs == ("/t/x.stl", "constant/")
     assert plan.post == [("foamToVTK", ["foamToVTK", "-latestTime"])]
-    assert any("not understood" in n and "cp $FOAM_TUTORIALS" in n for n in plan.notes)
+    assert plan.not_run == ["find . -name '*.orig' | xargs rm (find: not one of "
+                            + ", ".join(COMMANDS) + ")"]  # fmt: skip
+    assert any("cannot run" in n and "find . -name" in n for n in plan.notes)
+    # without $FOAM_TUTORIALS the cp line cannot be run, and says why
+    plan = _plan_steps(case, "MPPICFoam", {})
+    assert "cp $FOAM_TUTORIALS/x.stl constant/ ($FOAM_TUTORIALS not set)" in plan.not_run
 
 
 def test_allrun_renumber_refused_for_decomposed_cloud(tmp_path):
@@ -349,6 +360,58 @@ def test_timeout_is_a_failure(tmp_path, of_env):
     assert not r.ok and r.diagnosis.kind == "timeout"
     assert r.steps[-1].timed_out
     assert "wall-clock" in r.diagnosis.message and "allow >=" in r.diagnosis.suggestion
+
+
+@pytest.mark.openfoam
+def test_timeout_writes_the_current_time_then_resume_goes_on(tmp_path, of_env):
+    """A timeout stops the solver as Ctrl-C does (stopAtWriteNow: the current time is written,
+    off the write schedule); --resume continues from that time, not from the last regular
+    write (there is none: the only scheduled write is at endTime, far beyond both timeouts)."""
+    case = scene_case(tmp_path, end=3.0, write=3.0)
+    r = run_case(case, timeout=4.0)
+    assert not r.ok and r.diagnosis.kind == "timeout" and r.steps[-1].timed_out
+    written = [p.name for p in case.iterdir() if re.fullmatch(r"[\d.]+", p.name) and p.name != "0"]
+    assert len(written) == 1 and 0 < float(written[0]) < 3.0  # only the time written at the stop
+    assert float(written[0]) == pytest.approx(r.summary.last_time, rel=1e-9)
+    assert any(f"wrote the current time {written[0]} and stopped" in n for n in r.notes)
+    r2 = run_case(case, resume=True, timeout=4.0)
+    assert r2.diagnosis.kind == "timeout" and r2.resumed_from == written[0]
+    records = parse_log(case / "log.MPPICFoam.resume1").records
+    dt = records[1].time - records[0].time
+    assert records[0].time == pytest.approx(float(written[0]) + dt, rel=1e-6)
+    later = sorted(float(p.name) for p in case.iterdir() if re.fullmatch(r"[\d.]+", p.name))
+    assert later[-1] > float(written[0])  # the resumed run wrote at its own timeout too
+
+
+@pytest.mark.openfoam
+def test_resume_restores_the_tutorials_controldict_byte_for_byte(tmp_path, of_env):
+    """The column tutorial (startFrom startTime) stopped after 4 steps, then resumed off its
+    write schedule: the run needs startFrom latestTime and writeControl timeStep, and the
+    controlDict is the tutorial's own again afterwards, byte for byte; the messages for a case
+    folder suggest only what works for one (no --force, which is for scene files)."""
+    case = tmp_path / "column"
+    shutil.copytree(TUTORIALS / "MPPICFoam" / "column", case)
+    control = case / "system" / "controlDict"
+    text = re.sub(r"(?m)^endTime\s+[^;]+;", "endTime 0.008;", control.read_text())
+    control.write_text(re.sub(r"(?m)^writeInterval\s+[^;]+;", "writeInterval 0.004;", text))
+    original = control.read_bytes()
+
+    def ctrl_c(parser):
+        if parser.n_steps == 4:  # written a few steps later, well before the write at 20
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_case(case, progress=ctrl_c, timeout=120)
+    assert control.read_bytes() == original
+    with pytest.raises(CaseHasResults) as refused:
+        run_case(case)
+    assert "--resume" in str(refused.value) and "--force" not in str(refused.value)
+    r = run_case(case, resume=True, timeout=120)
+    assert r.ok, r.diagnosis
+    assert any("writeControl timeStep" in n for n in r.notes), r.notes
+    assert any("startFrom latestTime for this run" in n for n in r.notes)
+    assert control.read_bytes() == original
+    assert (case / "0.004").is_dir() and (case / "0.008").is_dir()
 
 
 @pytest.mark.openfoam
