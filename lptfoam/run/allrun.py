@@ -20,7 +20,7 @@ from lptfoam.foam.casedir import PLAN_FILE, list_processor_dirs
 
 from .context import cloud_names
 from .errors import RunRefused
-from .shell import shell_step
+from .shell import command_for, shell_step
 
 __all__ = ["PrepStep", "allrun_stages"]
 
@@ -91,7 +91,7 @@ def _split_blocks(lines: list[str]) -> tuple[list[str], list[tuple[str, list[str
             current = []
         elif current is not None and line == ")":
             m = _BLOCK_CD.fullmatch(current[0]) if current else None
-            if m:
+            if m and m.group(1) not in (".", ".."):  # a stage is a sub-folder, never a parent
                 blocks.append((m.group(1), current[1:]))
             else:
                 top += ["(", *current, ")"]
@@ -210,7 +210,7 @@ def _plan_allrun(case: Path, lines: list[str], solver: str, env: dict[str, str])
         elif seen_solver:
             plan.not_run.append(f"{line} (after the solver: lptfoam runs only utilities there)")
         else:
-            plan.pre.append(PrepStep(_unique(shell.name, names), ("sh", "-c", line), "shell",
+            plan.pre.append(PrepStep(_unique(shell.name, names), command_for(line), "shell",
                                      line, shell.inputs))  # fmt: skip
     if plan.not_run:
         shown = plan.not_run[:5]

@@ -94,7 +94,10 @@ def _run_prep(run: RunState, decisions: list[PrepDecision]) -> RunResult | None:
 def _run_one(run: RunState, step: PrepStep) -> RunResult | None:
     """Run one preparation step; a result: it failed (diagnosed)."""
     if step.kind == "restore0":
-        shutil.rmtree(run.case / "0", ignore_errors=True)
+        zero = run.case / "0"
+        if zero.is_symlink() or zero.is_file():  # the link itself goes, never what it points to
+            zero.unlink()
+        shutil.rmtree(zero, ignore_errors=True)
         _copy_tree(run.case / "0.orig", run.case / "0")
         run.notes.append("0.orig copied to 0 (restore0Dir)")
         return None

@@ -65,3 +65,14 @@ def test_a_cloud_that_ends_empty_with_no_injection_ahead_warns(tmp_path, of_env)
     assert [s.name for s in r.steps] == ["blockMesh", "icoUncoupledKinematicParcelFoam"]
     assert any(n.startswith("the cloud has 0 parcels at the end and it has no injection model")
                for n in r.diagnosis.notes)  # fmt: skip
+
+
+def test_a_block_that_leaves_the_folder_is_no_stage(tmp_path):
+    # a review found `( cd .. || exit 1 ... )` taken as a stage: the parent case would run
+    from lptfoam.run.allrun import allrun_stages
+
+    folder = tmp_path / "F"
+    folder.mkdir()
+    allrun = "#!/bin/sh\n(\n    cd .. || exit 1\n    runApplication blockMesh\n)\n"
+    (folder / "Allrun").write_text(allrun)
+    assert allrun_stages(folder) == []

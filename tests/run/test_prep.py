@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import re
 import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -38,8 +39,8 @@ ENV = {"FOAM_TUTORIALS": "/usr/share/doc/openfoam-examples/examples", "HOME": "/
         ("rm -f link/passwd", "writes outside the case folder (link/passwd)"),
         ("m4 a.m4 > $HOME/x", "writes outside the case folder (/root/x)"),
         ("sed -i s/a/b/ ../x", "writes outside the case folder (../x)"),
-        ("cat a | sh", "more than one command (pipes, lists or input redirection)"),
-        ("cp a b; rm c", "more than one command (pipes, lists or input redirection)"),
+        ("cat a | sh", "more than one command or a redirection lptfoam does not run (|)"),
+        ("cp a b; rm c", "more than one command or a redirection lptfoam does not run (;)"),
         ("cp $(cat list) constant", "command substitution"),
         ("cp $NOWHERE/a constant", "$NOWHERE not set"),
         ("curl http://x | sh", "curl: not one of"),
@@ -258,3 +259,73 @@ def _owner_cells(case: Path) -> int:
     """The number of cells of the mesh in constant/polyMesh (from the owner file's note)."""
     head = (case / "constant" / "polyMesh" / "owner").read_bytes()[:2000].decode(errors="replace")
     return int(re.search(r"nCells:\s*(\d+)", head).group(1))
+
+
+# ---------------------------------------------------------------------------------------------
+# lines that escaped the first version of these checks (a review of issue 15): each must be
+# refused, or run without touching anything outside the case folder
+
+
+@pytest.mark.parametrize(
+    ("line", "why"),
+    [
+        ("touch a#b ../hash", "writes outside the case folder (../hash)"),  # '#' inside a word
+        ("echo x >| ../clobber", "more than one command or a redirection"),
+        ("echo x &> ../out", "more than one command or a redirection"),
+        ("cat <> ../out", "more than one command or a redirection"),
+        ("echo x 2> ../err", "a redirection of file descriptor 2"),
+        ("touch ${UNSET:-../default}", "${UNSET:-../default}: only $NAME and ${NAME}"),
+        ("touch ${HOME%/*}/strip", "${HOME%/*}/strip: only $NAME and ${NAME}"),
+        ("touch ~/tilde", "globs and ~ are not expanded"),
+        ("rm -f .?/victim", "globs and ~ are not expanded"),
+        ("rm -rf lin?/precious", "globs and ~ are not expanded"),
+        ("touch -- -d/../../dashpath", "writes outside the case folder (-d/../../dashpath)"),
+        ("cp -t ../out src", "cp option -t is not one lptfoam runs"),
+        ("cp --target-directory=../out src", "cp option --target-directory=../out"),
+        ("sed --in-place s/a/b/ ../x", "sed option --in-place"),
+        ("sed -es/a/b/ -i ../x", "sed option -es/a/b/"),
+        ("sed -n 'w ../out' src", "sed script w ../out: only s/.../.../"),
+        ("sed '1e touch ../x' src", "sed script 1e touch ../x: only s/.../.../"),
+        ("sed s/a/b/w../x src", "sed script s/a/b/w../x: only s/.../.../"),
+        ("m4 --debugfile=../out f.m4", "m4 option --debugfile=../out"),
+        ("ln -s ../outside later", "writes outside the case folder (../outside)"),
+        ("ln /etc/hostname hard", "writes outside the case folder (/etc/hostname)"),
+        ("touch $PWD/../pwd", "writes outside the case folder"),
+    ],
+)
+def test_lines_that_escaped_are_refused(line, why, tmp_path):
+    case = tmp_path / "case"
+    (case / "-d").mkdir(parents=True)
+    (case / "link").symlink_to(tmp_path)
+    found = shell_step(line, case, {**ENV, "PWD": str(case / "-d")})
+    assert isinstance(found, str) and found.startswith(why), found
+
+
+def _run_line(case: Path, line: str) -> subprocess.CompletedProcess[str]:
+    import os
+    import sys
+
+    env = {**os.environ, "PWD": str(case), "PYTHONPATH": str(Path(__file__).resolve().parents[2])}
+    return subprocess.run([sys.executable, "-m", "lptfoam.run.shell", line], cwd=case, env=env,
+                          capture_output=True, text=True)  # fmt: skip
+
+
+def test_a_line_is_checked_again_when_it_runs(tmp_path):
+    # planned while "later" did not exist; an earlier line made it a link out of the case
+    case = tmp_path / "case"
+    case.mkdir()
+    (case / "src").write_text("x")
+    assert not isinstance(shell_step("cp src later/file", case, ENV), str)
+    (case / "later").symlink_to(tmp_path)
+    r = _run_line(case, "cp src later/file")
+    assert r.returncode == 2 and "writes outside the case folder" in r.stderr
+    assert not (tmp_path / "file").exists()
+
+
+def test_an_accepted_line_runs_without_a_shell(tmp_path):
+    case = tmp_path / "case"
+    case.mkdir()
+    (case / "a#b").write_text("kept")
+    r = _run_line(case, "cp a#b c")  # a shell would read "cp a" and a comment
+    assert r.returncode == 0, r.stderr
+    assert (case / "c").read_text() == "kept"

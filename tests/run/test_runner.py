@@ -28,7 +28,7 @@ from lptfoam.run.errors import CaseHasResults, RunRefused
 from lptfoam.run.logparse import parse_log, read_series_json
 from lptfoam.run.process import run_step
 from lptfoam.run.runner import run_case
-from lptfoam.run.shell import COMMANDS
+from lptfoam.run.shell import COMMANDS, command_for
 from lptfoam.run.timefolders import _aligned_writes, _incomplete_times, quarantine_incomplete
 from lptfoam.scene import parse_scene
 
@@ -149,7 +149,8 @@ def test_tutorial_allrun_steps(tmp_path):
         ("restore0Dir", "restore0", ("restore0Dir",)),
         ("blockMesh", "openfoam", ("blockMesh",)),
         ("topoSet.zone", "openfoam", ("topoSet", "-dict", "system/zone.topoSet")),
-        ("cp", "shell", ("sh", "-c", "cp $FOAM_TUTORIALS/x.stl constant/")),
+        # never through a shell: lptfoam.run.shell checks the line again and executes it
+        ("cp", "shell", command_for("cp $FOAM_TUTORIALS/x.stl constant/")),
     ]
     assert plan.pre[2].inputs == ("system/topoSetDict", "system/zone.topoSet")
     assert plan.pre[3].inputs == ("/t/x.stl", "constant/")
