@@ -62,7 +62,8 @@ SRC_BROWNIAN = (
 )
 #: drag error C_c - 1 above which the missing slip correction is reported
 SLIP_DRAG_ERROR = 0.01
-#: Peclet number u d / D below which Brownian motion is reported
+#: Peclet number u d / D below which Brownian motion is reported: a decade above Pe ~ 1, where
+#: it competes with settling (Russel et al.), so that it is said before it dominates
 BROWNIAN_PECLET = 10.0
 
 #: lumped (one-temperature) particle valid below this Biot number

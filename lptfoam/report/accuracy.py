@@ -33,7 +33,8 @@ NEAREST: tuple[Rule, ...] = (
          "turbulent dispersion (discrete random walk)"),
     Rule("column", {"solver": ("MPPICFoam",), "packing": ("implicit",)},
          "MPPICFoam with implicit packing (a settling bed)"),
-    Rule("fluidized-bed", {"solver": ("MPPICFoam",)}, "MPPICFoam with explicit packing"),
+    Rule("fluidized-bed", {"solver": ("MPPICFoam",), "packing": ("explicit",)},
+         "MPPICFoam with explicit packing"),
     Rule("pair-contact", {"solver": ("DPMFoam",), "collisions": ("pairCollision",)},
          "DPMFoam with soft-sphere pair contacts"),
     Rule("soft-sphere", {"collisions": ("pairCollision",)}, "soft-sphere wall contacts"),
@@ -79,10 +80,13 @@ def accuracy(plan: dict[str, Any] | None, results: Path | None = None) -> Accura
         data = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
-    decisions = {d.get("key"): d.get("value") for d in plan.get("decisions", [])}
+    if not isinstance(data, dict) or not isinstance(plan.get("decisions"), list):
+        return None
+    decisions = {str(d.get("key")): d.get("value") for d in plan["decisions"]
+                 if isinstance(d, dict)}  # fmt: skip
     rule = nearest_case(decisions)
-    rows = [r for o in data.get("outcomes", []) if o.get("case") == rule.case
-            for r in o.get("rows", [])]  # fmt: skip
+    rows = [r for o in data.get("outcomes", []) if isinstance(o, dict)
+            and o.get("case") == rule.case for r in o.get("rows", [])]  # fmt: skip
     if not rows:
         return None
     meta = data.get("meta", {})

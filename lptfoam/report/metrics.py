@@ -27,6 +27,19 @@ from lptfoam.results.stats import (
 )
 
 
+def _checked_plan(data: dict[str, Any] | None) -> dict[str, Any] | None:
+    """``lptfoam-plan.json`` as lptfoam writes it, or None: a file of another shape (a foreign
+    or damaged case) is left out of the report rather than breaking it."""
+    if data is None:
+        return None
+    from lptfoam.advisor.plan import Plan
+
+    try:
+        return Plan.from_dict(data).to_dict()
+    except (TypeError, AttributeError, ValueError):
+        return None
+
+
 def _read_json(path: Path) -> dict[str, Any] | None:
     try:
         data = json.loads(path.read_text())
@@ -56,7 +69,7 @@ def compute_metrics(results: Results) -> dict[str, Any]:
     case = results.case
     up = up_direction(_gravity(case))
     files = CaseDir(case)
-    plan = _read_json(files.plan_file)
+    plan = _checked_plan(_read_json(files.plan_file))
     scene = _read_json(files.scene_file)
     run = _read_json(files.run_file)
     series: dict[str, list[Any]] = {

@@ -90,3 +90,34 @@ def test_no_cohesion_warning_for_2_mm_beads_and_nothing_in_a_liquid():
     water = duct(1.0e-6, density=998.0, viscosity=1.0e-3)
     assert not {"slip", "brownian", "cohesion"} & topics(water)
     assert "cunningham_slip" not in water.quantities
+
+
+def test_brownian_motion_of_a_colloid_in_water():
+    # 0.2 um glass in water, no slip in a liquid: D = k T / (3 pi mu d) = 1.380649e-23 293.15 /
+    # (3 pi 1e-3 2e-7) = 2.147e-12 m2/s (Stokes-Einstein); settling u_t = (rho_p - rho_f) g d^2 /
+    # (18 mu) = 1500 9.81 4e-14 / 1.8e-2 = 3.27e-8 m/s, Pe = u_t d / D = 0.0030
+    plan = duct(2.0e-7, density=1000.0, viscosity=1.0e-3)
+    data = tomllib.loads((CASES / "aerosol-duct.toml").read_text())
+    assert data["fluid"]["velocity"][0] == 1.0  # the duct's stream: Pe from 1 m/s, not u_t
+    d_b = 1.380649e-23 * 293.15 / (3 * math.pi * 1e-3 * 2e-7)
+    assert plan.q("brownian_peclet") == pytest.approx(1.0 * 2e-7 / d_b, rel=1e-3)
+    assert "brownian" not in topics(plan)  # advected at 1 m/s: Pe = 93
+
+
+def test_brownian_motion_of_a_settling_colloid_in_still_water():
+    # the same 0.2 um glass in still water: Pe = u_t d / D with Stokes settling (hand numbers
+    # above): 3.27e-8 2e-7 / 2.147e-12 = 0.0030, far below 10: warned
+    data = tomllib.loads((CASES / "aerosol-duct.toml").read_text())
+    data["particles"]["diameter"] = 2.0e-7
+    data["fluid"].update(density=1000.0, viscosity=1.0e-3, velocity=[0.0, 0.0, 0.0])
+    for patch in data["domain"]["patches"]:
+        patch.update(kind="wall", particles="stick")
+        patch.pop("velocity", None)
+    data["injection"] = [{"kind": "fill", "region": {"min": [0.0, 0.0, 0.0],
+                                                     "max": [0.2, 0.05, 0.05]},
+                          "volume_fraction": 1e-7}]  # fmt: skip
+    plan = advise(parse_scene(data, "colloid"))
+    u_t = 1500.0 * 9.81 * 4e-14 / (18 * 1e-3)
+    d_b = 1.380649e-23 * 293.15 / (3 * math.pi * 1e-3 * 2e-7)
+    assert plan.q("brownian_peclet") == pytest.approx(u_t * 2e-7 / d_b, rel=0.02)
+    assert "brownian" in topics(plan)

@@ -45,3 +45,16 @@ def test_no_section_without_plan_or_results(tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text("{not json")
     assert accuracy(plan, bad) is None
+
+
+def test_a_plan_file_of_another_shape_is_left_out():
+    # a review found a hand-edited lptfoam-plan.json (a number among the decisions) breaking
+    # `lptfoam report` with a TypeError
+    from lptfoam.report.metrics import _checked_plan
+
+    assert accuracy({"decisions": [1]}) is None or accuracy({"decisions": [1]}).case == "settling"
+    assert accuracy({"decisions": "x"}) is None
+    assert _checked_plan({"decisions": [7]}) is None
+    assert _checked_plan([1, 2]) is None  # type: ignore[arg-type]
+    plan = advise(load_scene(CASES / "settling-column.toml")).to_dict()
+    assert _checked_plan(plan) == plan
