@@ -10,6 +10,7 @@ reads each run's status from the store and its metrics from its case folder.
 
 from __future__ import annotations
 
+import errno
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -100,7 +101,12 @@ def _write_sweep(study: Study) -> None:
     from lptfoam.sweep.orchestrate import prepare
 
     data = sweep_data(study.design, str(study.scene_path), _sweep_name(study.scene), study.scene)
-    study.out.mkdir(parents=True, exist_ok=True)
+    try:
+        study.out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:  # a full disk or no permission is WriteFailed (the run's exit 1)
+        if err.errno in (errno.ENOSPC, errno.EDQUOT, errno.EACCES, errno.EPERM, errno.EROFS):
+            raise
+        raise StudyError(f"-o {study.out}: cannot make this folder ({err.strerror})") from None
     header = f"Written by lptfoam converge for {study.scene_path}; run by it."
     write_text_atomic(study.out / SWEEP_FILE, dumps(data, header=header))
     study.sweep, study.sweep_dir = prepare(study.out / SWEEP_FILE, study.out / "sweep")

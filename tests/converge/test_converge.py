@@ -171,3 +171,10 @@ def test_bad_input_exits_2_naming_the_option(tmp_path: Path, args: list[str], op
     assert not out.exists()  # nothing half-written
     if args[1] == "bed_hieght":
         assert "did you mean bed_height" in text and "deposited_fraction" in text
+
+
+def test_an_output_folder_that_cannot_be_made_exits_2(tmp_path: Path):
+    # a review found `-o /proc/nope` ending in an internal error (FileNotFoundError)
+    (tmp_path / "file").write_text("not a folder")
+    code, text = _converge([str(SCENE), "-o", str(tmp_path / "file" / "study")])
+    assert code == 2 and text.startswith("-o ") and "cannot make this folder" in text, text
