@@ -1,15 +1,20 @@
 """OpenFOAM dictionaries (controlDict, cloud properties, ...), read and edited through foamlib.
 
 foamlib parses the whole OpenFOAM grammar (sub-dictionaries, lists, dimensions, comments), and
-edits an entry in place leaving every other byte of the file alone; lptfoam writes no parser
-of its own for dictionaries. foamlib is imported on first use (it pulls in numpy). Large lists
-and clouds are read by :mod:`lptfoam.foam.lists` instead: foamlib is slow on them.
+edits an entry in place leaving every other byte of the file alone. foamlib is imported on
+first use (it and numpy take about 0.2 s). The one exception is :func:`read_control` in the
+common case: the few top-level ``keyword value;`` entries ``lptfoam run`` needs before the first
+step are read from a controlDict without directives or macros by :func:`_simple_entries`, which
+returns what foamlib would (tests/foam/test_dictionary.py compares them on every controlDict
+at hand) or gives up, and foamlib reads it. Large lists and clouds are read by
+:mod:`lptfoam.foam.lists` instead: foamlib is slow on them.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import re
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
@@ -65,8 +70,84 @@ def read_control(case: str | Path) -> dict[str, Any]:
     path = Path(case) / "system" / "controlDict"
     if not path.is_file():
         raise FileNotFoundError(f"no such file: {path}")
-    entries = _file(path).as_dict()
+    entries = _simple_entries(path.read_bytes())
+    if entries is None:
+        entries = _file(path).as_dict()
     return {k: _plain(entries[k]) for k in CONTROL_KEYS if k in entries}
+
+
+_COMMENTS = re.compile(rb"//[^\n]*|/\*.*?\*/", re.S)
+_ENTRY = re.compile(rb"\s*([A-Za-z_][\w.:]*)\s+([^\s;{}()\[\]\"'#$]+)\s*;")
+_INT = re.compile(r"[+-]?\d+")
+_FLOAT = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
+_BOOLS = {"yes": True, "on": True, "true": True, "no": False, "off": False, "false": False}
+
+
+def _simple_entries(data: bytes) -> dict[str, Any] | None:
+    """The top-level ``keyword value;`` entries of a dictionary whose value is one plain word
+    or number, with foamlib's types; sub-dictionaries (quotes and directives inside them
+    included) and lists of keywords lptfoam does not read are skipped. None (foamlib, then)
+    for anything else at the top level: a directive, a macro, a quote, a keyword repeated."""
+    text = _COMMENTS.sub(b" ", data)
+    out: dict[str, Any] = {}
+    pos, end = 0, len(text)
+    while True:
+        while pos < end and text[pos : pos + 1].isspace():
+            pos += 1
+        if pos >= end:
+            return out
+        m = _ENTRY.match(text, pos)
+        if m is not None:
+            key, word = m.group(1).decode(), m.group(2).decode()
+            if key in out:
+                return None
+            out[key] = _word_value(word)
+            pos = m.end()
+            continue
+        block = _BLOCK.match(text, pos)
+        if block is None or (block.group(2) == b"(" and block.group(1).decode() in CONTROL_KEYS):
+            return None
+        pos = _skip_balanced(text, block.end(), block.group(2))
+        if pos < 0:
+            return None
+        if block.group(2) == b"(":  # a list entry ends with ';'
+            semi = re.compile(rb"\s*;").match(text, pos)
+            if semi is None:
+                return None
+            pos = semi.end()
+
+
+_BLOCK = re.compile(rb"\s*([A-Za-z_][\w.:]*)\s*([{(])")
+
+
+def _skip_balanced(text: bytes, pos: int, opening: bytes) -> int:
+    """The position after the bracket that closes the one before ``pos`` (quoted strings
+    skipped), or -1 if the file ends first."""
+    close = b"}" if opening == b"{" else b")"
+    depth, end = 1, len(text)
+    while pos < end:
+        ch = text[pos : pos + 1]
+        if ch == b'"':
+            q = text.find(b'"', pos + 1)
+            if q < 0:
+                return -1
+            pos = q + 1
+            continue
+        depth += (ch == opening) - (ch == close)
+        pos += 1
+        if depth == 0:
+            return pos
+    return -1
+
+
+def _word_value(word: str) -> Any:
+    if word in _BOOLS:
+        return _BOOLS[word]
+    if _INT.fullmatch(word):
+        return int(word)
+    if _FLOAT.fullmatch(word):
+        return float(word)
+    return word
 
 
 def read_value(path: str | Path, *keys: str) -> Any:

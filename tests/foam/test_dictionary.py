@@ -89,3 +89,67 @@ def test_a_full_disk_keeps_the_old_control_dict(tmpfs):
     assert info.value.kind == "disk full"
     assert (case / "system" / "controlDict").read_text() == CONTROL
     assert sorted(os.listdir(case / "system")) == ["controlDict"]
+
+
+# -- read_control's fast path: what foamlib gives, or nothing --------------------------------
+
+EXAMPLES = Path("/usr/share/doc/openfoam-examples/examples")
+
+
+def _controls() -> list[Path]:
+    return sorted(EXAMPLES.rglob("controlDict*")) if EXAMPLES.is_dir() else []
+
+
+def test_fast_path_agrees_with_foamlib_on_every_tutorial_controldict():
+    import gzip
+
+    from foamlib import FoamFile
+
+    from lptfoam.foam.dictionary import CONTROL_KEYS, _plain, _simple_entries
+
+    files = _controls()
+    assert len(files) > 300, "the Debian examples (openfoam-examples) are not installed"
+    compared = 0
+    for f in files:
+        raw = f.read_bytes()
+        raw = gzip.decompress(raw) if f.suffix == ".gz" else raw
+        try:
+            ref = FoamFile.loads(raw, include_header=True)
+        except Exception:  # noqa: BLE001 - foamlib cannot read it: nothing to compare
+            continue
+        fast = _simple_entries(raw)
+        if fast is None:
+            continue
+        compared += 1
+        want = {k: _plain(ref[k]) for k in CONTROL_KEYS if k in ref}
+        got = {k: _plain(fast[k]) for k in CONTROL_KEYS if k in fast}
+        assert got == want, f
+        assert all(type(got[k]) is type(want[k]) for k in want), f
+    assert compared > 300  # measured: 393 of the 399 foamlib reads take the fast path
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        b'#include "other"\nendTime 1;\n',
+        b"endTime $end;\n",
+        b"endTime 1;\nendTime 2;\n",
+        b"#remove endTime\n",
+        b'application "MPPICFoam";\n',
+        b"endTime (1 2);\n",
+        b"functions { unclosed\n",
+    ],
+)
+def test_fast_path_gives_up_on_anything_but_plain_entries(text):
+    from lptfoam.foam.dictionary import _simple_entries
+
+    assert _simple_entries(text) is None
+
+
+def test_fast_path_skips_sub_dictionaries_and_unread_lists():
+    from lptfoam.foam.dictionary import _simple_entries
+
+    text = (b'FoamFile { format ascii; location "system"; }\nlibs ("a.so" "b}.so");\n'
+            b"functions { #includeFunc probes\n f { type x; } }\nendTime 0.6; // done\n"
+            b"/* deltaT 9; */ deltaT 1e-3;\nrunTimeModifiable yes;\n")  # fmt: skip
+    assert _simple_entries(text) == {"endTime": 0.6, "deltaT": 0.001, "runTimeModifiable": True}
