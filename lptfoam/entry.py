@@ -15,6 +15,7 @@ uses it: ``@click.group(cls=HandledGroup)``.
 from __future__ import annotations
 
 import datetime
+import errno
 import os
 import platform
 import sys
@@ -33,6 +34,9 @@ __all__ = ["EXIT_BAD_INPUT", "EXIT_FAILED", "EXIT_INTERRUPTED", "FolderCommand",
 EXIT_FAILED = 1
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
+#: errors of a path that cannot be used as given (bad input, not a bug)
+_BAD_PATH = (errno.ENOENT, errno.ENOTDIR, errno.EEXIST, errno.EISDIR, errno.ENAMETOOLONG,
+             errno.ELOOP)  # fmt: skip
 FOLDER_PARAMS = ("out", "output", "case", "target", "sweep_dir")
 """Parameters naming the folder a command works in, in order of preference."""
 _FOLDER = "lptfoam.folder"
@@ -75,6 +79,11 @@ def handle(exc: Exception, folder: str | None = None) -> int:
     if isinstance(exc, WriteFailed):
         click.echo(str(exc), err=True)
         return EXIT_FAILED
+    if isinstance(exc, OSError) and exc.errno in _BAD_PATH and exc.filename is not None:
+        # a path given on the command line that cannot be a folder or file (-o /proc/x, a path
+        # through a file): bad input, named with the reason
+        click.echo(f"{exc.filename}: {exc.strerror} (not a usable path)", err=True)
+        return EXIT_BAD_INPUT
     if type(exc).__module__.split(".")[0] == "lptfoam":
         click.echo(str(exc), err=True)
         return EXIT_BAD_INPUT if isinstance(exc, ValueError) else EXIT_FAILED

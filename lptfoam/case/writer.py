@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import shutil
@@ -25,6 +26,10 @@ from lptfoam.scene import Scene
 
 class CaseExistsError(FileExistsError):
     """The destination exists and ``force`` was not given."""
+
+
+class CaseFolderError(ValueError):
+    """The destination's folder cannot hold a case (it is not a folder, or not a real one)."""
 
 
 @dataclass(frozen=True)
@@ -117,8 +122,16 @@ def write_case(
         raise CaseExistsError(f"{dest} exists; use --force to replace it")
     ctx = build_context(scene, plan, n_procs=n_procs, version=version)
     files = render_files(ctx)  # render everything before touching the disk
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent))
+    try:
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent))
+    except OSError as err:
+        failed = classify(err, dest.parent)
+        if failed is not err:
+            raise failed from err  # a full disk or no permission: the write failure
+        why = ("a part of the path is not a folder" if err.errno in (errno.EEXIST, errno.ENOTDIR)
+               else err.strerror)  # fmt: skip
+        raise CaseFolderError(f"{dest}: no case can be written there ({why})") from None
     try:
         for rel, text in files.items():
             path = tmp / rel

@@ -123,3 +123,22 @@ def test_a_real_process_prints_one_line(tmp_path, crash_dir):
                           timeout=120)  # fmt: skip
     assert proc.returncode == 1, proc.stderr
     assert one_line_naming_a_report(proc.stderr).parent == crash_dir
+
+
+@pytest.mark.parametrize(
+    "command", [["report", "{case}"], ["sweep", "run", "{sweep}", "--dry-run"]]
+)
+def test_an_output_path_that_cannot_exist_is_bad_input(tmp_path, command):
+    # found by a smoke test: `-o /proc/x` or a path through a file was an internal error
+    (tmp_path / "afile").write_text("")
+    case = tmp_path / "case"
+    (case / "system").mkdir(parents=True)
+    (case / "system" / "controlDict").write_text("FoamFile { object controlDict; }\nendTime 1;\n")
+    sweep = Path(__file__).resolve().parents[2] / "cases" / "sweeps" / "settling-particle-dt.toml"
+    args = [a.format(case=case, sweep=sweep) for a in command]
+    out = tmp_path / "afile" / "x"
+    root = Path(__file__).resolve().parents[2]
+    r = subprocess.run([sys.executable, "-m", "lptfoam.cli", *args, "-o", str(out)],
+                       capture_output=True, text=True, cwd=root)  # fmt: skip
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.strip() == f"{out}: Not a directory (not a usable path)", r.stderr
