@@ -138,9 +138,49 @@ def check_metrics(names: list[str]) -> list[str]:
                 + ", ".join(valid_names())
                 + " (paths into them as in sweep files, e.g. size.d50)"
             )
+        bad = _path_problem(parse_path(name))
+        if bad:
+            raise MetricError(f"--metric {name!r}: {bad}")
     if len(set(names)) != len(names):
         raise MetricError(f"--metric: a name is given twice ({', '.join(names)})")
     return list(names)
+
+
+#: the keys below the roots that hold a fixed set (``log_series`` holds the log's columns)
+_KEYS = {
+    "size": ("d10", "d50", "d90", "mass_d10", "mass_d50", "mass_d90", "sauter", "mean"),
+    "series": ("time", "parcels", "particles", "mass", "mean_velocity", "mean_height",
+               "rms_velocity"),
+}  # fmt: skip
+_VECTORS = ("centroid", "spread", "momentum_exchange_total")
+
+
+def _path_problem(parts: tuple[Any, ...]) -> str:
+    """Why a metric path cannot name a number in metrics.json ("" when it can, as far as the
+    shape of metrics.json is known before a run)."""
+    root, rest = parts[0], parts[1:]
+    if any(isinstance(p, str) and p.startswith("[") for p in rest):
+        return "an index must be an integer, e.g. centroid[2]"
+    if root in _VECTORS:
+        ok = len(rest) == 1 and isinstance(rest[0], int) and -3 <= rest[0] <= 2
+        return "" if ok else f"{root} is a vector: name one component, {root}[0] to {root}[2]"
+    if root in _KEYS:
+        if not rest or rest[0] not in _KEYS[root]:
+            return f"{root} holds {', '.join(_KEYS[root])}: name one, e.g. {root}.{_KEYS[root][1]}"
+        if root == "series":
+            want = 2 if rest[0] == "mean_velocity" else 1  # a time, and a component of vectors
+            if len(rest) - 1 != want or not all(isinstance(p, int) for p in rest[1:]):
+                return (f"series.{rest[0]} is a time series: name a time"
+                        + (" and a component, e.g. series.mean_velocity[-1][2]" if want == 2
+                           else f", e.g. series.{rest[0]}[-1]"))  # fmt: skip
+        elif len(rest) != 1:
+            return f"{root}.{rest[0]} is a number: nothing below it"
+        return ""
+    if root == "log_series":
+        return "" if len(rest) == 2 and isinstance(rest[1], int) else (
+            "log_series holds per-step columns: name one and a step, e.g. "
+            "log_series.courant_max[-1]")  # fmt: skip
+    return f"{root} is a number: nothing below it" if rest else ""
 
 
 def is_absolute(name: str) -> bool:

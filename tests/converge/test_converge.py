@@ -157,6 +157,11 @@ def test_a_failed_run_is_named_and_left_out(euler: Path):
     [
         (["--metric", "bed_hieght"], "--metric"),
         (["--metric", "series..x"], "--metric"),
+        # a review found paths below a known root not checked: the study ran, then exited 1
+        (["--metric", "series.x[abc]"], "--metric"),
+        (["--metric", "series.mass"], "--metric"),
+        (["--metric", "bed_height.x"], "--metric"),
+        (["--metric", "centroid"], "--metric"),
         (["--tolerance", "0"], "--tolerance"),
         (["--tolerance", "-0.1"], "--tolerance"),
         (["--tolerance", "nan"], "--tolerance"),
