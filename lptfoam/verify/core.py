@@ -211,6 +211,14 @@ def set_cloud(case: Path, path: Sequence[str], value: Any) -> None:
     f[tuple(path)] = value
 
 
+def set_resolution_steps(case: Path, steps: int) -> None:
+    """``collisionResolutionSteps`` of both the pair and the wall model of a pairCollision case
+    (the contact sub-steps a study varies)."""
+    for model in ("pairSpringSliderDashpotCoeffs", "wallSpringSliderDashpotCoeffs"):
+        set_cloud(case, ("subModels", "pairCollisionCoeffs", model, "collisionResolutionSteps"),
+                  steps)  # fmt: skip
+
+
 def small_mesh_solvers(case: Path) -> None:
     """Replace GAMG (which cannot coarsen a mesh of a few cells) by PCG/DIC for p."""
     from foamlib import FoamFile

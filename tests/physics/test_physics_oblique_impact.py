@@ -8,7 +8,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from foamlib import FoamFile
 
 from lptfoam.physics import collisions as co
 from lptfoam.physics import oblique_impact as ob
@@ -126,14 +125,13 @@ def test_openfoam_v1912_runs_the_law_of_openfoam_wall_impact(tmp_path, of_env):
     from lptfoam.results import read_cloud
     from lptfoam.run.runner import run_case
     from lptfoam.scene import parse_scene
+    from lptfoam.verify.core import set_resolution_steps
 
     data = tomllib.loads(SCENE.read_text())
     data["model"]["time_step"] = 1e-5
     scene = parse_scene(data, "oblique-impact")
     case = write_case(scene, advise(scene), tmp_path / "oblique").path
-    cloud = FoamFile(case / "constant" / "kinematicCloudProperties")
-    for model in ("pairSpringSliderDashpotCoeffs", "wallSpringSliderDashpotCoeffs"):
-        cloud["subModels", "pairCollisionCoeffs", model, "collisionResolutionSteps"] = 1
+    set_resolution_steps(case, 1)
     result = run_case(case, timeout=600)
     assert result.ok, result.diagnosis
     last = list_times(case)[-1][1]

@@ -19,7 +19,6 @@ Closest MFiX V&V case: DEM05 (oblique impact).
 from __future__ import annotations
 
 import math
-import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -29,8 +28,17 @@ from lptfoam.foam.casedir import list_times
 from lptfoam.physics import collisions as coll
 from lptfoam.physics import oblique_impact as ob
 from lptfoam.results.lagrangian import read_cloud
-from lptfoam.scene import bundled_cases
-from lptfoam.verify.core import Outcome, Row, Study, clean, plan_scene, run, set_cloud, write
+from lptfoam.verify.core import (
+    Outcome,
+    Row,
+    Study,
+    bundled_scene,
+    clean,
+    plan_scene,
+    run,
+    set_resolution_steps,
+    write,
+)
 
 #: on V_t2/V_t1 against MBF, lptfoam's choice: what a faithful Hertz-Mindlin law should meet
 #: (v1912's is not one: this row fails, and says by how much)
@@ -40,7 +48,7 @@ LAW_STEP = 1e-5  # s: one contact step (the scene's start heights put the first 
 
 
 def scene_data() -> dict[str, Any]:
-    return tomllib.loads((bundled_cases() / "verification" / "oblique-impact.toml").read_text())
+    return bundled_scene("verification/oblique-impact.toml")
 
 
 def incidence(data: dict[str, Any]) -> list[tuple[float, float, float]]:
@@ -52,18 +60,12 @@ def incidence(data: dict[str, Any]) -> list[tuple[float, float, float]]:
     return out
 
 
-def _resolution_steps(case: Path, steps: int) -> None:
-    for model in ("pairSpringSliderDashpotCoeffs", "wallSpringSliderDashpotCoeffs"):
-        set_cloud(case, ("subModels", "pairCollisionCoeffs", model, "collisionResolutionSteps"),
-                  steps)  # fmt: skip
-
-
 def _rebounds(data: dict[str, Any], dest: Path, steps: int | None = None):
     """Run the scene; (plan, velocities after the impacts in lane order, solver wall time)."""
     scene, plan = plan_scene(data)
     case = write(scene, plan, dest)
     if steps is not None:
-        _resolution_steps(case, steps)
+        set_resolution_steps(case, steps)
     _, wall = run(case)
     last = list_times(case)[-1][1]
     c = read_cloud(case / last, fields=("positions", "U"))

@@ -11,7 +11,6 @@ the share of a 0.05 d grid that lies inside a sphere. Reference: between random 
 
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -20,8 +19,7 @@ import numpy as np
 from lptfoam.foam.casedir import list_times
 from lptfoam.physics.granular import RANDOM_CLOSE_PACKING, RANDOM_LOOSE_PACKING
 from lptfoam.results.lagrangian import read_cloud
-from lptfoam.scene import bundled_cases
-from lptfoam.verify.core import Outcome, Row, clean, plan_scene, run, write
+from lptfoam.verify.core import Outcome, Row, bundled_scene, clean, plan_scene, run, write
 
 #: distance of the measured core from the walls, the floor and the bed surface [diameters]
 MARGIN = 1.5
@@ -31,7 +29,7 @@ SPACING = 0.05
 
 
 def scene_data() -> dict[str, Any]:
-    return tomllib.loads((bundled_cases() / "verification" / "poured-packing.toml").read_text())
+    return bundled_scene("verification/poured-packing.toml")
 
 
 def core_solid_fraction(

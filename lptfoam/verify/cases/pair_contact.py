@@ -31,7 +31,7 @@ from lptfoam.verify.core import (
     plan_scene,
     rel_err,
     run,
-    set_cloud,
+    set_resolution_steps,
     write,
 )
 
@@ -89,9 +89,7 @@ def _run(e: float, v_rel: float, dest: Path, steps: int | None = None):
     scene, plan = plan_scene(pair_scene(e, v_rel))
     case = write(scene, plan, dest)
     if steps is not None:
-        for model in ("pairSpringSliderDashpotCoeffs", "wallSpringSliderDashpotCoeffs"):
-            set_cloud(case, ("subModels", "pairCollisionCoeffs", model,
-                             "collisionResolutionSteps"), steps)  # fmt: skip
+        set_resolution_steps(case, steps)
     _, wall = run(case)
     e_m, t_m = measure_contact(case, SPHERE["diameter"])
     return plan, e_m, t_m, wall, case

@@ -22,7 +22,7 @@ from lptfoam.verify.core import (
     box_scene,
     clean,
     rel_err,
-    set_cloud,
+    set_resolution_steps,
     single_parcel_fill,
 )
 
@@ -126,7 +126,7 @@ def soft_sphere(work: Path, full: bool) -> Outcome:
         data = soft_scene(None)
         _, p2, h, w, c = run_single(
             data, work / f"steps{steps}", (0, 0, _z0(data)),
-            edit=functools.partial(_resolution_steps, steps=steps))  # fmt: skip
+            edit=functools.partial(set_resolution_steps, steps=steps))  # fmt: skip
         st_steps.add(f"{steps} steps", steps, rel_err(_contact(h)[0], ref["e"]), w,
                      default=steps == p2["pair"]["resolution_steps"])  # fmt: skip
         clean(c)
@@ -137,9 +137,3 @@ def soft_sphere(work: Path, full: bool) -> Outcome:
 def _z0(data: dict[str, Any]) -> float:
     reg = data["injection"][0]["region"]
     return 0.5 * (reg["min"][2] + reg["max"][2])
-
-
-def _resolution_steps(case: Path, steps: int) -> None:
-    for model in ("pairSpringSliderDashpotCoeffs", "wallSpringSliderDashpotCoeffs"):
-        set_cloud(case, ("subModels", "pairCollisionCoeffs", model, "collisionResolutionSteps"),
-                  steps)  # fmt: skip
