@@ -10,7 +10,6 @@ reads each run's status from the store and its metrics from its case folder.
 
 from __future__ import annotations
 
-import errno
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,7 +19,7 @@ from lptfoam.converge.analysis import RunResult, analyse, confirm, next_candidat
 from lptfoam.converge.ladders import Design, build_design, sweep_data
 from lptfoam.converge.metrics import check_metrics, default_metrics, read_metric
 from lptfoam.converge.tomlout import dumps
-from lptfoam.foam.atomic import write_json_atomic, write_text_atomic
+from lptfoam.foam.atomic import classify, write_json_atomic, write_text_atomic
 
 __all__ = ["Study", "StudyError", "prepare_study", "read_runs", "run_study", "tune"]
 
@@ -103,9 +102,10 @@ def _write_sweep(study: Study) -> None:
     data = sweep_data(study.design, str(study.scene_path), _sweep_name(study.scene), study.scene)
     try:
         study.out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:  # a full disk or no permission is WriteFailed (the run's exit 1)
-        if err.errno in (errno.ENOSPC, errno.EDQUOT, errno.EACCES, errno.EPERM, errno.EROFS):
-            raise
+    except OSError as err:
+        failed = classify(err, study.out.parent)
+        if failed is not err:  # a full disk or no permission: the write failure (exit 1)
+            raise failed from err
         raise StudyError(f"-o {study.out}: cannot make this folder ({err.strerror})") from None
     header = f"Written by lptfoam converge for {study.scene_path}; run by it."
     write_text_atomic(study.out / SWEEP_FILE, dumps(data, header=header))
