@@ -12,6 +12,10 @@ from lptfoam.physics import numbers
 from lptfoam.physics.numbers import FloatLike
 from lptfoam.scene import Scene
 
+#: the floor of the reference velocity [m/s]: a scene where nothing moves still gets a
+#: finite flow time
+REFERENCE_VELOCITY_FLOOR = 1e-6
+
 
 def scene_quantities(scene: Scene) -> dict[str, Quantity]:
     """The numbers every decision rests on."""
@@ -47,7 +51,7 @@ def scene_quantities(scene: Scene) -> dict[str, Quantity]:
     height = sum(abs(u) * s for u, s in zip(up, scene.domain.extent, strict=True))
     u_fall = min(u_t, math.sqrt(2 * g * height)) if g > 0 else 0.0
     note("fall_velocity", "u_fall", u_fall, "m/s", "min(u_t, sqrt(2 g H)), H the height along g")
-    u_ref = max(u_flow, u_fall, u_inj, 1e-6)
+    u_ref = max(u_flow, u_fall, u_inj, REFERENCE_VELOCITY_FLOOR)
     note("flow_velocity", "U", u_flow, "m/s", "largest carrier velocity of the scene")
     note("reference_velocity", "U_ref", u_ref, "m/s", "max(U, u_fall, injection speed)")
     slip = u_t if u_t > 0 else u_ref

@@ -12,6 +12,7 @@ temperatures or a surface tension, which a scene does not hold: they cannot be d
 from __future__ import annotations
 
 from lptfoam.advisor.plan import Plan, Quantity, Warning_
+from lptfoam.advisor.quantities import REFERENCE_VELOCITY_FLOOR
 from lptfoam.physics import unmodelled as um
 from lptfoam.physics.regime import RegimeCheck
 from lptfoam.scene import Scene
@@ -32,8 +33,6 @@ SRC_GELDART = (
     "Geldart (1973) Powder Technol. 7:285, group C below ~20-30 um; Castellanos (2005) "
     "Adv. Phys. 54:263 on the granular Bond number of real powders"
 )
-#: the floor of the plan's reference velocity [m/s] (lptfoam.advisor.quantities)
-REFERENCE_FLOOR = 1e-6
 
 
 def warn_unmodelled(scene: Scene, plan: Plan) -> None:
@@ -80,7 +79,7 @@ def _transport_velocity(plan: Plan) -> float:
     """The speed Brownian motion competes with: settling, the carrier or the injection
     (the plan's reference velocity, without its 1 um/s floor)."""
     u_ref = plan.q("reference_velocity")
-    if u_ref > REFERENCE_FLOOR:
+    if u_ref > REFERENCE_VELOCITY_FLOOR:
         return u_ref
     return max(plan.q("flow_velocity"), plan.q("fall_velocity"))
 
