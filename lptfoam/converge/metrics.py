@@ -10,6 +10,7 @@ tolerances, everything else relative ones (:func:`is_absolute`).
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import json
 import math
@@ -20,6 +21,8 @@ from typing import Any
 import numpy as np
 
 from lptfoam.foam.casedir import CaseDir
+from lptfoam.report.metrics import SERIES
+from lptfoam.results.stats import SizeStats
 from lptfoam.sweep.paths import PathError, get_path, parse_path
 
 __all__ = [
@@ -147,11 +150,7 @@ def check_metrics(names: list[str]) -> list[str]:
 
 
 #: the keys below the roots that hold a fixed set (``log_series`` holds the log's columns)
-_KEYS = {
-    "size": ("d10", "d50", "d90", "mass_d10", "mass_d50", "mass_d90", "sauter", "mean"),
-    "series": ("time", "parcels", "particles", "mass", "mean_velocity", "mean_height",
-               "rms_velocity"),
-}  # fmt: skip
+_KEYS = {"size": tuple(f.name for f in dataclasses.fields(SizeStats)), "series": SERIES}
 _VECTORS = ("centroid", "spread", "momentum_exchange_total")
 
 

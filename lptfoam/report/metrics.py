@@ -26,6 +26,9 @@ from lptfoam.results.stats import (
     volume_fraction_profile,
 )
 
+#: the per-written-time series of metrics.json (``series.<name>[time index]``)
+SERIES = ("time", "parcels", "particles", "mass", "mean_velocity", "mean_height", "rms_velocity")
+
 
 def _checked_plan(data: dict[str, Any] | None) -> dict[str, Any] | None:
     """``lptfoam-plan.json`` as lptfoam writes it, or None: a file of another shape (a foreign
@@ -72,18 +75,7 @@ def compute_metrics(results: Results) -> dict[str, Any]:
     plan = _checked_plan(_read_json(files.plan_file))
     scene = _read_json(files.scene_file)
     run = _read_json(files.run_file)
-    series: dict[str, list[Any]] = {
-        k: []
-        for k in (
-            "time",
-            "parcels",
-            "particles",
-            "mass",
-            "mean_velocity",
-            "mean_height",
-            "rms_velocity",
-        )
-    }
+    series: dict[str, list[Any]] = {k: [] for k in SERIES}
     for snap in results.snapshots:
         if not snap.cloud:
             continue
