@@ -123,7 +123,7 @@ def _figure(result: dict[str, Any], m: str) -> str | None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from lptfoam.sweep.figures import _png
+    from lptfoam.sweep.figures import draw_pareto_front, png_base64
 
     cands = result["candidates"]
     pts = [
@@ -144,16 +144,8 @@ def _figure(result: dict[str, Any], m: str) -> str | None:
         zorder=3,
     )
     front = [cands[i] for i in result["metrics"][m]["front"]]
-    ax.step(
-        [c["cost"] for c in front],
-        [max(c["errors"][m]["total"], floor) for c in front],
-        where="post",
-        color="k",
-        lw=1,
-        ls="--",
-        label="Pareto front",
-        zorder=2,
-    )
+    draw_pareto_front(ax, [c["cost"] for c in front],
+                      [max(c["errors"][m]["total"], floor) for c in front])  # fmt: skip
     tol = result["metrics"][m]["tolerance_absolute"]
     if tol is not None:
         ax.axhline(tol, color="C3", lw=1, label=f"tolerance {tol:.3g}")
@@ -183,7 +175,7 @@ def _figure(result: dict[str, Any], m: str) -> str | None:
     ax.set_title(m)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, loc="best")
-    return _png(fig)
+    return png_base64(fig)
 
 
 def _e(v: Any) -> str:

@@ -10,7 +10,8 @@ from lptfoam.sweep.analysis import _num
 from lptfoam.sweep.cases import short
 
 
-def _png(fig: Any) -> str:
+def png_base64(fig: Any) -> str:
+    """``fig`` as a base64 PNG for an ``<img>`` of a self-contained report (closed after)."""
     import base64
 
     import matplotlib.pyplot as plt
@@ -19,6 +20,11 @@ def _png(fig: Any) -> str:
     fig.savefig(buf, format="png", dpi=90, bbox_inches="tight")
     plt.close(fig)
     return base64.b64encode(buf.getvalue()).decode("ascii")
+
+
+def draw_pareto_front(ax: Any, costs: list[float], errors: list[float]) -> None:
+    """The Pareto front of error against cost, a dashed step line (sweep and converge)."""
+    ax.step(costs, errors, where="post", color="k", lw=1, ls="--", label="Pareto front", zorder=2)
 
 
 def _label(r: dict[str, Any], axes: list[str]) -> str:
@@ -55,16 +61,7 @@ def _speed_error_figure(spec: dict[str, Any], a: dict[str, Any]) -> str | None:
         )
     front = a["front"]
     if front:
-        ax.step(
-            [r["cost"] for r in front],
-            [max(r["error"], floor) for r in front],
-            where="post",
-            color="k",
-            lw=1,
-            ls="--",
-            label="Pareto front",
-            zorder=2,
-        )
+        draw_pareto_front(ax, [r["cost"] for r in front], [max(r["error"], floor) for r in front])
     tol = a.get("tolerance")
     if tol is not None:
         ax.axhline(tol, color="C3", lw=1, label=f"tolerance {tol:g}")
@@ -96,7 +93,7 @@ def _speed_error_figure(spec: dict[str, Any], a: dict[str, Any]) -> str | None:
     ax.set_title("Error against cost")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, loc="best")
-    return _png(fig)
+    return png_base64(fig)
 
 
 def _metric_figures(spec: dict[str, Any], rows: list[dict[str, Any]]) -> list[str]:
@@ -135,5 +132,5 @@ def _metric_figures(spec: dict[str, Any], rows: list[dict[str, Any]]) -> list[st
         if len(groups) > 1 and len(groups) <= 8:
             ax.legend(fontsize=7)
         ax.grid(True, alpha=0.3)
-        figs.append(_png(fig))
+        figs.append(png_base64(fig))
     return figs
