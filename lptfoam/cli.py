@@ -190,6 +190,7 @@ def _print_plan(plan: Any, title: str, explain: bool = False) -> None:
     from rich.markup import escape
     from rich.table import Table
 
+    console = _console()
     hint = "" if explain else " (--explain: basis, threshold, source)"
     table = Table(title=f"Plan for {escape(title)}{hint}", show_lines=explain)
     if explain:
@@ -197,7 +198,7 @@ def _print_plan(plan: Any, title: str, explain: bool = False) -> None:
             table.add_column(col, overflow="fold")
     else:
         keys = max((len(k) for k in plan.decisions), default=8)
-        width = _console().width
+        width = console.width
         longest = max((len(_plan_value(d)) for d in plan.decisions.values()), default=12)
         value_w = min(30, width // 4, max(12, longest))
         reason_w = max(20, width - keys - value_w - 10)  # 10: borders and padding
@@ -213,7 +214,6 @@ def _print_plan(plan: Any, title: str, explain: bool = False) -> None:
         else:
             cells.append(d.reason)
         table.add_row(*(escape(str(c)) for c in cells))
-    console = _console()
     console.print(table)
     q = Table(title="Numbers", show_lines=False)
     for col in ("quantity", "symbol", "value", "unit"):

@@ -111,13 +111,14 @@ def _simple_entries(data: bytes) -> dict[str, Any] | None:
         if pos < 0:
             return None
         if block.group(2) == b"(":  # a list entry ends with ';'
-            semi = re.compile(rb"\s*;").match(text, pos)
+            semi = _SEMICOLON.match(text, pos)
             if semi is None:
                 return None
             pos = semi.end()
 
 
 _BLOCK = re.compile(rb"\s*([A-Za-z_][\w.:]*)\s*([{(])")
+_SEMICOLON = re.compile(rb"\s*;")
 
 
 def _skip_balanced(text: bytes, pos: int, opening: bytes) -> int:
