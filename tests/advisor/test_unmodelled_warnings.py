@@ -22,6 +22,20 @@ def duct(diameter: float, **fluid: float):
     return advise(parse_scene(data, "duct"))
 
 
+def still_box(diameter: float, **fluid: float):
+    """The duct closed into a box of still carrier, filled at volume fraction 1e-7."""
+    data = tomllib.loads((CASES / "aerosol-duct.toml").read_text())
+    data["particles"]["diameter"] = diameter
+    data["fluid"].update(velocity=[0.0, 0.0, 0.0], **fluid)
+    for patch in data["domain"]["patches"]:
+        patch.update(kind="wall", particles="stick")
+        patch.pop("velocity", None)
+    data["injection"] = [{"kind": "fill", "region": {"min": [0.0, 0.0, 0.0],
+                                                     "max": [0.2, 0.05, 0.05]},
+                          "volume_fraction": 1e-7}]  # fmt: skip
+    return advise(parse_scene(data, "box"))
+
+
 def topics(plan) -> set[str]:
     return {w.topic for w in plan.warnings}
 
@@ -45,16 +59,7 @@ def test_no_slip_warning_for_the_20_um_duct():
 def test_brownian_motion_of_a_settling_nanoparticle():
     # a 0.1 um sphere in still air: Hinds Table A.11 gives D = 6.75e-10 m2/s (with slip); the
     # plan compares it with Stokes settling (no slip), u_t = rho_p d^2 g / (18 mu)
-    data = tomllib.loads((CASES / "aerosol-duct.toml").read_text())
-    data["particles"]["diameter"] = 1.0e-7
-    data["fluid"]["velocity"] = [0.0, 0.0, 0.0]
-    for patch in data["domain"]["patches"]:
-        patch.update(kind="wall", particles="stick")
-        patch.pop("velocity", None)
-    data["injection"] = [{"kind": "fill", "region": {"min": [0.0, 0.0, 0.0],
-                                                     "max": [0.2, 0.05, 0.05]},
-                          "volume_fraction": 1e-7}]  # fmt: skip
-    plan = advise(parse_scene(data, "box"))
+    plan = still_box(1.0e-7)
     u_t = 2500.0 * 1e-14 * 9.81 / (18 * 1.8e-5)
     pe = u_t * 1e-7 / 6.75e-10 * (1.81e-5 / 1.8e-5)  # Hinds' D is for mu = 1.81e-5 Pa s
     assert plan.q("brownian_peclet") == pytest.approx(pe, rel=0.05)
@@ -107,16 +112,7 @@ def test_brownian_motion_of_a_colloid_in_water():
 def test_brownian_motion_of_a_settling_colloid_in_still_water():
     # the same 0.2 um glass in still water: Pe = u_t d / D with Stokes settling (hand numbers
     # above): 3.27e-8 2e-7 / 2.147e-12 = 0.0030, far below 10: warned
-    data = tomllib.loads((CASES / "aerosol-duct.toml").read_text())
-    data["particles"]["diameter"] = 2.0e-7
-    data["fluid"].update(density=1000.0, viscosity=1.0e-3, velocity=[0.0, 0.0, 0.0])
-    for patch in data["domain"]["patches"]:
-        patch.update(kind="wall", particles="stick")
-        patch.pop("velocity", None)
-    data["injection"] = [{"kind": "fill", "region": {"min": [0.0, 0.0, 0.0],
-                                                     "max": [0.2, 0.05, 0.05]},
-                          "volume_fraction": 1e-7}]  # fmt: skip
-    plan = advise(parse_scene(data, "colloid"))
+    plan = still_box(2.0e-7, density=1000.0, viscosity=1.0e-3)
     u_t = 1500.0 * 9.81 * 4e-14 / (18 * 1e-3)
     d_b = 1.380649e-23 * 293.15 / (3 * math.pi * 1e-3 * 2e-7)
     assert plan.q("brownian_peclet") == pytest.approx(u_t * 2e-7 / d_b, rel=0.02)
