@@ -39,27 +39,18 @@ def warn_unmodelled(scene: Scene, plan: Plan) -> None:
     """Note the deciding numbers of missing physics in ``plan`` and warn where they matter."""
     f, p = scene.fluid, scene.particles
     d = p.mean_diameter
-    if f.density >= GAS_DENSITY_MAX:  # a liquid: no rarefaction; Brownian motion of colloids
-        pe = um.peclet(_transport_velocity(plan), d, um.brownian_diffusivity(d, f.viscosity))
-        plan.note(Quantity("brownian_peclet", "Pe", pe, "-", um.SRC_BROWNIAN))
-        if pe < um.BROWNIAN_PECLET:
-            plan.warnings.append(
-                Warning_(
-                    "brownian",
-                    f"Brownian motion is not modelled: Pe = {pe:.3g} (Pe threshold "
-                    f"{um.BROWNIAN_PECLET:.3g}; no Brownian force in the cloud)",
-                    um.SRC_BROWNIAN,
-                )
-            )
-        return
-    slip = um.slip_check(d, f.viscosity, f.density)
-    plan.note(Quantity("cunningham_slip", "C_c", slip.value, "-", slip.source))
-    if slip.verdict == "slip":
-        _warn(plan, "slip", slip, "drag without the Cunningham correction")
-    brown = um.brownian_check(d, f.viscosity, f.density, _transport_velocity(plan))
+    gas = f.density < GAS_DENSITY_MAX  # a liquid: no rarefaction, no dry-powder cohesion
+    if gas:
+        slip = um.slip_check(d, f.viscosity, f.density)
+        plan.note(Quantity("cunningham_slip", "C_c", slip.value, "-", slip.source))
+        if slip.verdict == "slip":
+            _warn(plan, "slip", slip, "drag without the Cunningham correction")
+    brown = um.brownian_check(d, f.viscosity, f.density, _transport_velocity(plan), gas=gas)
     plan.note(Quantity("brownian_peclet", "Pe", brown.value, "-", brown.source))
     if brown.verdict == "brownian":
         _warn(plan, "brownian", brown, "no Brownian force in the cloud")
+    if not gas:
+        return
     if plan.q("volume_fraction") > CONTACT_ALPHA_MIN:
         bond = um.bond_check(d, p.density)
         plan.note(Quantity("granular_bond", "Bo_g", bond.value, "-", bond.source))

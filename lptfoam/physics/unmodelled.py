@@ -158,10 +158,14 @@ def slip_check(d: float, mu: float, rho: float, temperature: float = 293.15) -> 
 
 
 def brownian_check(
-    d: float, mu: float, rho: float, velocity: float, temperature: float = 293.15
-) -> RegimeCheck:
-    """Does Brownian motion compete with settling or advection (Pe = |u| d / D < 10)?"""
-    cc = cunningham(d, mean_free_path(mu, rho, temperature))
+    d: float, mu: float, rho: float, velocity: float, temperature: float = 293.15,
+    gas: bool = True,
+) -> RegimeCheck:  # fmt: skip
+    """Does Brownian motion compete with settling or advection (Pe = |u| d / D < 10)?
+
+    In a gas the diffusivity carries the Cunningham slip; a liquid has no mean free path to
+    speak of (``gas=False``: no slip, Stokes-Einstein as it stands)."""
+    cc = cunningham(d, mean_free_path(mu, rho, temperature)) if gas else 1.0
     pe = peclet(velocity, d, brownian_diffusivity(d, mu, cc, temperature))
     return _verdict(
         "Pe", pe, BROWNIAN_PECLET, pe < BROWNIAN_PECLET, ("brownian", "deterministic"),
